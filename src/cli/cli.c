@@ -1,0 +1,74 @@
+/* Argument parsing, error lines, progress: shared by all subcommands. */
+#include "cli.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+int cli_parse(int argc, char **argv, cli_args *a) {
+  memset(a, 0, sizeof *a);
+  a->cmd = argv[1];
+  a->argc = argc;
+  a->argv = argv;
+  a->overrides = calloc((size_t)argc + 1, sizeof *a->overrides);
+  if (!a->overrides) return 2;
+  for (int i = 2; i < argc; i++) {
+    const char *s = argv[i];
+    if (strcmp(s, "--help") == 0 || strcmp(s, "-h") == 0) {
+      a->help = 1;
+    } else if (s[0] == '-' && s[1] == '-') {
+      fprintf(stderr, "saren %s: unknown option '%s' (try --help)\n", a->cmd, s);
+      return 2;
+    } else if (strchr(s, '=')) {
+      a->overrides[a->noverrides++] = argv[i];
+    } else if (!a->config) {
+      a->config = s;
+    } else {
+      fprintf(stderr, "saren %s: unexpected argument '%s': only one config file, then section.key=value\n",
+              a->cmd, s);
+      return 2;
+    }
+  }
+  return 0;
+}
+
+int cli_error(const cli_args *a, const char *msg) {
+  if (cli_is_tty()) cli_progress_end();
+  fprintf(stderr, "saren %s: %s\n", a->cmd, msg);
+  return 1;
+}
+
+int cli_load(const cli_args *a, const saren_key *keys, int nkeys) {
+  saren_error err = {0};
+  if (saren_config_load(keys, nkeys, a->config, a->noverrides, a->overrides, &err) != SAREN_OK)
+    return cli_error(a, err.msg);
+  return 0;
+}
+
+void cli_help(const cli_args *a, const char *synopsis, const char *description, const saren_key *keys, int nkeys) {
+  printf("usage: saren %s %s\n\n%s\n", a->cmd, synopsis, description);
+  if (nkeys > 0) {
+    printf("\nkeys (in the config file as [section] key = value, or on the command line as section.key=value):\n");
+    saren_config_print_help(keys, nkeys, stdout);
+  }
+}
+
+int cli_is_tty(void) { return isatty(fileno(stderr)); }
+
+void cli_progress(const char *label, double done, double total, const char *extra) {
+  if (!cli_is_tty()) return;
+  double pct = total > 0 ? 100.0 * done / total : 0.0;
+  fprintf(stderr, "\r%s %5.1f%% %s\033[K", label, pct, extra ? extra : "");
+  fflush(stderr);
+}
+
+void cli_progress_end(void) {
+  if (!cli_is_tty()) return;
+  fprintf(stderr, "\r\033[K");
+  fflush(stderr);
+}
+
+int cli_ncores(void) {
+  long n = sysconf(_SC_NPROCESSORS_ONLN);
+  return n > 0 ? (int)n : 1;
+}

@@ -1,0 +1,52 @@
+/* Shared command-line plumbing for the saren subcommands (private). */
+#ifndef SAREN_CLI_H
+#define SAREN_CLI_H
+
+#include <stdio.h>
+
+#include "saren/common.h"
+#include "saren/config.h"
+
+/* Parsed command line of one subcommand:
+ *   saren CMD [config.ini] [section.key=value ...] [--help] */
+typedef struct cli_args {
+  const char *cmd;          /* "repose" */
+  const char *config;       /* NULL: built-in defaults */
+  int noverrides;
+  char **overrides;
+  int help;
+  int argc;                 /* full command line, for NetCDF history */
+  char **argv;
+} cli_args;
+
+/* Returns 0 on success; prints one error line and returns 2 on bad usage. */
+int cli_parse(int argc, char **argv, cli_args *a);
+
+/* Print "saren CMD: message" to stderr; returns the exit code to use (1). */
+int cli_error(const cli_args *a, const char *msg);
+
+/* Load config; on error print one line and return non-zero. */
+int cli_load(const cli_args *a, const saren_key *keys, int nkeys);
+
+/* Print usage + keys for --help. */
+void cli_help(const cli_args *a, const char *synopsis, const char *description, const saren_key *keys, int nkeys);
+
+/* Progress on a terminal (stderr is a tty): "\r<label> <done>/<total> ..." */
+int cli_is_tty(void);
+void cli_progress(const char *label, double done, double total, const char *extra);
+void cli_progress_end(void);
+
+/* Default thread count: number of online cores. */
+int cli_ncores(void);
+
+/* Subcommands: each takes the parsed args and returns the exit code. */
+int cmd_repose(const cli_args *a);
+int cmd_tilt(const cli_args *a);
+int cmd_calibrate(const cli_args *a);
+int cmd_climate(const cli_args *a);
+int cmd_ls(const cli_args *a);
+int cmd_season(const cli_args *a);
+int cmd_compare(const cli_args *a);
+int cmd_bench(const cli_args *a);
+
+#endif

@@ -1,0 +1,7 @@
+/* saren season — not implemented yet (issue 4). */
+#include "cli.h"
+
+int cmd_season(const cli_args *a) {
+  if (a->help) { printf("usage: saren season CONFIG [section.key=value ...]\n\nnot implemented yet\n"); return 0; }
+  return cli_error(a, "not implemented yet");
+}

@@ -1,0 +1,1 @@
+target_sources(saren PRIVATE common.c config.c ncout.c)

@@ -1,0 +1,223 @@
+/* NetCDF writer: temp file + rename, CF attributes, one checking macro. */
+#include "saren/ncout.h"
+
+#include <math.h>
+#include <netcdf.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+struct saren_nc {
+  int ncid;
+  char *path, *tmp;
+  saren_error err;
+};
+
+/* Check one nc_ call; on failure record the message and return SAREN_EIO. */
+#define NC_CHECK(nc, call)                                                                              \
+  do {                                                                                                  \
+    int rc_ = (call);                                                                                   \
+    if (rc_ != NC_NOERR)                                                                                \
+      return saren_fail(&(nc)->err, SAREN_EIO, "%s: NetCDF error in %s: %s", (nc)->path, #call,         \
+                        nc_strerror(rc_));                                                              \
+  } while (0)
+
+const char *saren_nc_error(const saren_nc *nc) { return nc ? nc->err.msg : "no file"; }
+
+saren_nc *saren_nc_create(const char *path, const char *title, int argc, char *const *argv,
+                          const char *config_text, saren_error *err) {
+  saren_nc *nc = calloc(1, sizeof *nc);
+  if (!nc) { saren_fail(err, SAREN_ENOMEM, "out of memory"); return NULL; }
+  size_t n = strlen(path);
+  nc->path = malloc(n + 1);
+  nc->tmp = malloc(n + 32);
+  if (!nc->path || !nc->tmp) { free(nc->path); free(nc->tmp); free(nc); saren_fail(err, SAREN_ENOMEM, "out of memory"); return NULL; }
+  strcpy(nc->path, path);
+  snprintf(nc->tmp, n + 32, "%s.tmp.%ld", path, (long)getpid());
+  int rc = nc_create(nc->tmp, NC_CLOBBER | NC_NETCDF4, &nc->ncid);
+  if (rc != NC_NOERR) {
+    saren_fail(err, SAREN_EIO, "%s: cannot create output file: %s", path, nc_strerror(rc));
+    free(nc->path); free(nc->tmp); free(nc);
+    return NULL;
+  }
+  /* history: ISO time and the command line */
+  char hist[4096];
+  time_t now = time(NULL);
+  struct tm tmv;
+  gmtime_r(&now, &tmv);
+  size_t off = strftime(hist, sizeof hist, "%Y-%m-%dT%H:%M:%SZ:", &tmv);
+  for (int i = 0; i < argc && off + 2 < sizeof hist; i++)
+    off += (size_t)snprintf(hist + off, sizeof hist - off, " %s", argv[i]);
+  char src[256];
+  snprintf(src, sizeof src, "saren %s", saren_version());
+  saren_status st = SAREN_OK;
+  if ((st = saren_nc_att_text(nc, NULL, "Conventions", "CF-1.8")) ||
+      (st = saren_nc_att_text(nc, NULL, "title", title)) ||
+      (st = saren_nc_att_text(nc, NULL, "history", hist)) ||
+      (st = saren_nc_att_text(nc, NULL, "source", src)) ||
+      (st = saren_nc_att_text(nc, NULL, "references",
+                              "Shoji et al., Angle of repose of Martian wet sand using DEM (seed paper); "
+                              "Willett et al. 2000, Langmuir 16:9396")) ||
+      (config_text && (st = saren_nc_att_text(nc, NULL, "config", config_text)))) {
+    if (err) *err = nc->err;
+    saren_nc_close(nc, 0, NULL);
+    return NULL;
+  }
+  return nc;
+}
+
+saren_status saren_nc_def_dim(saren_nc *nc, const char *name, size_t len) {
+  int id;
+  NC_CHECK(nc, nc_def_dim(nc->ncid, name, len == 0 ? NC_UNLIMITED : len, &id));
+  return SAREN_OK;
+}
+
+static saren_status varid(saren_nc *nc, const char *var, int *id) {
+  if (!var) { *id = NC_GLOBAL; return SAREN_OK; }
+  NC_CHECK(nc, nc_inq_varid(nc->ncid, var, id));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_def_var(saren_nc *nc, const char *name, char type, int ndims, const char *const *dims,
+                              const char *units, const char *long_name, const char *standard_name) {
+  int dimids[NC_MAX_VAR_DIMS], id;
+  if (ndims > NC_MAX_VAR_DIMS) return saren_fail(&nc->err, SAREN_EINVAL, "%s: too many dimensions", name);
+  for (int i = 0; i < ndims; i++) NC_CHECK(nc, nc_inq_dimid(nc->ncid, dims[i], &dimids[i]));
+  nc_type t = type == 'i' ? NC_INT : type == 'b' ? NC_BYTE : NC_DOUBLE;
+  NC_CHECK(nc, nc_def_var(nc->ncid, name, t, ndims, dimids, &id));
+  if (units) NC_CHECK(nc, nc_put_att_text(nc->ncid, id, "units", strlen(units), units));
+  if (long_name) NC_CHECK(nc, nc_put_att_text(nc->ncid, id, "long_name", strlen(long_name), long_name));
+  if (standard_name) NC_CHECK(nc, nc_put_att_text(nc->ncid, id, "standard_name", strlen(standard_name), standard_name));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_att_text(saren_nc *nc, const char *var, const char *name, const char *value) {
+  int id;
+  saren_status st = varid(nc, var, &id);
+  if (st) return st;
+  NC_CHECK(nc, nc_put_att_text(nc->ncid, id, name, strlen(value), value));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_att_double(saren_nc *nc, const char *var, const char *name, double value) {
+  int id;
+  saren_status st = varid(nc, var, &id);
+  if (st) return st;
+  NC_CHECK(nc, nc_put_att_double(nc->ncid, id, name, NC_DOUBLE, 1, &value));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_att_int(saren_nc *nc, const char *var, const char *name, int value) {
+  int id;
+  saren_status st = varid(nc, var, &id);
+  if (st) return st;
+  NC_CHECK(nc, nc_put_att_int(nc->ncid, id, name, NC_INT, 1, &value));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_att_bytes(saren_nc *nc, const char *var, const char *name, int n, const signed char *v) {
+  int id;
+  saren_status st = varid(nc, var, &id);
+  if (st) return st;
+  NC_CHECK(nc, nc_put_att_schar(nc->ncid, id, name, NC_BYTE, (size_t)n, v));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_def_fill(saren_nc *nc, const char *var, double fill) {
+  int id;
+  saren_status st = varid(nc, var, &id);
+  if (st) return st;
+  NC_CHECK(nc, nc_def_var_fill(nc->ncid, id, 0, &fill));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_enddef(saren_nc *nc) {
+  NC_CHECK(nc, nc_enddef(nc->ncid));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_put_double(saren_nc *nc, const char *var, const double *data) {
+  int id;
+  saren_status st = varid(nc, var, &id);
+  if (st) return st;
+  NC_CHECK(nc, nc_put_var_double(nc->ncid, id, data));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_put_int(saren_nc *nc, const char *var, const int *data) {
+  int id;
+  saren_status st = varid(nc, var, &id);
+  if (st) return st;
+  NC_CHECK(nc, nc_put_var_int(nc->ncid, id, data));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_put_byte(saren_nc *nc, const char *var, const signed char *data) {
+  int id;
+  saren_status st = varid(nc, var, &id);
+  if (st) return st;
+  NC_CHECK(nc, nc_put_var_schar(nc->ncid, id, data));
+  return SAREN_OK;
+}
+
+/* start/count for one record of a variable whose first dimension is the record */
+static saren_status rec_shape(saren_nc *nc, int id, size_t rec, size_t *start, size_t *count) {
+  int ndims, dimids[NC_MAX_VAR_DIMS];
+  NC_CHECK(nc, nc_inq_varndims(nc->ncid, id, &ndims));
+  NC_CHECK(nc, nc_inq_vardimid(nc->ncid, id, dimids));
+  start[0] = rec;
+  count[0] = 1;
+  for (int i = 1; i < ndims; i++) {
+    start[i] = 0;
+    NC_CHECK(nc, nc_inq_dimlen(nc->ncid, dimids[i], &count[i]));
+  }
+  return SAREN_OK;
+}
+
+saren_status saren_nc_put_double_rec(saren_nc *nc, const char *var, size_t rec, const double *data) {
+  int id;
+  size_t start[NC_MAX_VAR_DIMS], count[NC_MAX_VAR_DIMS];
+  saren_status st = varid(nc, var, &id);
+  if (st || (st = rec_shape(nc, id, rec, start, count))) return st;
+  NC_CHECK(nc, nc_put_vara_double(nc->ncid, id, start, count, data));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_put_byte_rec(saren_nc *nc, const char *var, size_t rec, const signed char *data) {
+  int id;
+  size_t start[NC_MAX_VAR_DIMS], count[NC_MAX_VAR_DIMS];
+  saren_status st = varid(nc, var, &id);
+  if (st || (st = rec_shape(nc, id, rec, start, count))) return st;
+  NC_CHECK(nc, nc_put_vara_schar(nc->ncid, id, start, count, data));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_sync(saren_nc *nc) {
+  NC_CHECK(nc, nc_sync(nc->ncid));
+  return SAREN_OK;
+}
+
+saren_status saren_nc_close(saren_nc *nc, int commit, saren_error *err) {
+  if (!nc) return SAREN_OK;
+  saren_status st = SAREN_OK;
+  int rc = nc_close(nc->ncid);
+  if (rc != NC_NOERR) {
+    st = saren_fail(&nc->err, SAREN_EIO, "%s: NetCDF error closing: %s", nc->path, nc_strerror(rc));
+    commit = 0;
+  }
+  if (commit) {
+    if (rename(nc->tmp, nc->path) != 0) {
+      st = saren_fail(&nc->err, SAREN_EIO, "%s: cannot rename the finished output into place", nc->path);
+      remove(nc->tmp);
+    }
+  } else {
+    remove(nc->tmp);
+  }
+  if (st != SAREN_OK && err) *err = nc->err;
+  free(nc->path);
+  free(nc->tmp);
+  free(nc);
+  return st;
+}

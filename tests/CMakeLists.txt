@@ -1,0 +1,19 @@
+# Unit and scenario tests (ctest). One executable per part; each test prints
+# its checks and "N passed, N failed". Per-part lists live in tests/<part>/.
+function(saren_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE saren)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endfunction()
+
+set(SAREN_EXE $<TARGET_FILE:saren-cli>)
+set(CF_CHECK ${CMAKE_SOURCE_DIR}/../shared/tools/cf-check)
+
+file(GLOB part_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(d ${part_dirs})
+  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
+    add_subdirectory(${d})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+saren_test(test_config test_config.c)
