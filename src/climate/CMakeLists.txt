@@ -1,1 +1,2 @@
 # climate
+target_sources(saren PRIVATE orbit.c sun.c site.c)
