@@ -19,6 +19,8 @@ typedef enum saren_status {
 
 #define SAREN_ERRLEN 512
 
+#define SAREN_PI 3.14159265358979323846
+
 /* One error line, e.g. "runs/fig2.ini:12: key 'bridge.volume': must be >= 0". */
 typedef struct saren_error {
   saren_status status;

@@ -72,3 +72,23 @@ int cli_ncores(void) {
   long n = sysconf(_SC_NPROCESSORS_ONLN);
   return n > 0 ? (int)n : 1;
 }
+
+#include <errno.h>
+#include <sys/stat.h>
+
+int cli_ensure_parent_dir(const char *path, char *msg, size_t msglen) {
+  char buf[1024];
+  if (strlen(path) >= sizeof buf) { snprintf(msg, msglen, "%s: path too long", path); return 1; }
+  strcpy(buf, path);
+  char *slash = strrchr(buf, '/');
+  if (!slash || slash == buf) return 0;
+  *slash = '\0';
+  for (char *p = buf + 1; *p; p++) {
+    if (*p != '/') continue;
+    *p = '\0';
+    if (mkdir(buf, 0777) != 0 && errno != EEXIST) { snprintf(msg, msglen, "%s: cannot create directory: %s", buf, strerror(errno)); return 1; }
+    *p = '/';
+  }
+  if (mkdir(buf, 0777) != 0 && errno != EEXIST) { snprintf(msg, msglen, "%s: cannot create directory: %s", buf, strerror(errno)); return 1; }
+  return 0;
+}

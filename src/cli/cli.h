@@ -49,4 +49,8 @@ int cmd_season(const cli_args *a);
 int cmd_compare(const cli_args *a);
 int cmd_bench(const cli_args *a);
 
+
+
+/* Create the parent directory of an output path if missing (like mkdir -p). */
+int cli_ensure_parent_dir(const char *path, char *msg, size_t msglen);
 #endif

@@ -1,1 +1,1 @@
-# contact
+target_sources(saren PRIVATE bridge.c)

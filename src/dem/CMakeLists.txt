@@ -1,1 +1,1 @@
-# dem
+target_sources(saren PRIVATE world.c neighbor.c force.c)

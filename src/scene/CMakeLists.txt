@@ -1,1 +1,1 @@
-# scene
+target_sources(saren PRIVATE repose.c)

@@ -1,0 +1,116 @@
+/* saren/dem.h — 2D discrete-element world of disks with liquid bridges.
+ *
+ * Grains are disks in the x–y plane; by default their mass and moment of
+ * inertia are those of spheres of the same radius (m = rho 4/3 pi r^3,
+ * I = 2/5 m r^2: design §1), optionally disks of unit thickness (m = rho pi
+ * r^2 * 1 m, I = m r^2 / 2). Contact laws: saren/contact.h. Walls are line
+ * segments (a floor with a finite edge, vertical walls); grains can be fixed
+ * (glued roughness). Neighbours come from cell lists with a skin (a Verlet
+ * pair list rebuilt when a grain has moved more than skin/2); contact history
+ * (tangential and rolling springs, bridge flag) is carried over rebuilds by
+ * matching pair ids. Integration: velocity Verlet (kick–drift–kick, second
+ * order and symplectic for conservative forces), dt = dt_fraction * t_c with
+ * t_c = pi sqrt(m_min/2 / k) the undamped collision time of the smallest pair.
+ * A world is single-threaded and deterministic: same inputs, same bits.
+ *
+ * Usage: def = saren_default_world_def(); def.bridge_volume = 2e-18;
+ *        w = saren_world_create(&def, n, &err); saren_world_add_grain(...);
+ *        saren_world_add_wall(...); saren_world_prepare(w, &err);
+ *        saren_world_step(w, nsteps, &err); ...; saren_world_destroy(w); */
+#ifndef SAREN_DEM_H
+#define SAREN_DEM_H
+
+#include "saren/common.h"
+
+typedef struct saren_world_def {
+  double gravity_x, gravity_y; /* [m s^-2]; default (0, -3.7) Mars */
+  double density;              /* grain density [kg m^-3]; 2000 (Chojnacki et al. 2016; paper Table 1) */
+  int disk_mass;               /* 0: sphere mass and inertia (default); 1: disk of unit thickness */
+  double k;                    /* normal stiffness [N m^-1]; 1e6 in the paper (Nakashima et al. 2011) */
+  double kt_ratio;             /* k_t / k; 0.25 (paper Table 1) */
+  double damping;              /* eta = damping sqrt(m_min k), eta_t = damping sqrt(m_min k_t); 1.8 (Table 1) */
+  double mu;                   /* sliding friction; 0.6 (paper §3.3) */
+  double mu_r;                 /* rolling friction; 0.075 (paper §3.3) */
+  double bridge_volume;        /* V of one liquid bridge [m^3]; 0: dry */
+  double surface_tension;      /* gamma [N m^-1]; 0.073 (Liu et al. 2011; Table 1) */
+  double contact_angle;        /* phi [deg]; 20 (Roy et al. 2016; Table 1) */
+  double s_min;                /* Willett half-separation cap [m]; 0.5e-6 (paper §3.2) */
+  double dt_fraction;          /* dt / t_c; 1/50 (design §1) */
+  double skin;                 /* neighbour skin [m]; 0: 0.2 of the largest radius */
+  double sleep_speed;          /* grains slower than this sleep... [m s^-1]; 0: no sleeping */
+  double sleep_time;           /* ...for this long [s] */
+} saren_world_def;
+
+saren_world_def saren_default_world_def(void);
+
+typedef struct saren_world saren_world;
+
+/* Read-only view of the grain arrays (flat, index 0..n-1; valid until the next
+ * call that adds or removes grains). */
+typedef struct saren_grains {
+  int n;
+  const double *x, *y, *vx, *vy, *w, *r, *m;
+  const unsigned char *fixed;
+  const int *id;  /* stable id: the order of saren_world_add_grain */
+} saren_grains;
+
+typedef struct saren_world_stats {
+  double time;          /* simulated time [s] */
+  double dt;            /* time step [s] */
+  double t_c;           /* undamped collision time of the smallest pair [s] */
+  long steps;
+  long rebuilds;        /* neighbour-list rebuilds */
+  int n;                /* grains in the world */
+  int removed_edge;     /* grains removed over a floor edge (expected) */
+  int lost;             /* grains that left the domain otherwise (an error to report) */
+  int contacts;         /* grain–grain and grain–wall overlaps at the last step */
+  int bridges;          /* liquid bridges at the last step */
+  double max_overlap;   /* largest overlap seen since the last reset [m] */
+  double max_speed;     /* largest grain speed at the last step [m s^-1] */
+  double kinetic;       /* translational + rotational kinetic energy [J] */
+  long sleeping_steps;  /* grain-steps skipped by sleeping */
+  long particle_steps;  /* grain-steps integrated */
+} saren_world_stats;
+
+saren_world *saren_world_create(const saren_world_def *def, int capacity, saren_error *err);
+void saren_world_destroy(saren_world *w);
+
+/* Returns the grain's index (and id), or -1 if r <= 0, not finite, or full. */
+int saren_world_add_grain(saren_world *w, double x, double y, double r, int fixed);
+void saren_world_set_velocity(saren_world *w, int i, double vx, double vy, double omega);
+
+/* A wall segment from (x0,y0) to (x1,y1); grains touch it from either side.
+ * Returns its id or -1. */
+int saren_world_add_wall(saren_world *w, double x0, double y0, double x1, double y1);
+/* Remove a wall (e.g. the right wall of the repose box). */
+void saren_world_remove_wall(saren_world *w, int id);
+
+/* Domain: a grain whose centre leaves [xmin,xmax] x [ymin,ymax] is removed.
+ * If it left below y_edge with x > x_edge (it fell over the floor's edge) it
+ * counts as removed_edge, otherwise as lost. */
+void saren_world_set_domain(saren_world *w, double xmin, double xmax, double ymin, double ymax, double x_edge,
+                            double y_edge);
+
+/* Change gravity (tilting) or bridge volume (drying) between steps. */
+void saren_world_set_gravity(saren_world *w, double gx, double gy);
+saren_status saren_world_set_bridge_volume(saren_world *w, double V, saren_error *err);
+
+/* Checks the parameters (Willett validity for the smallest grain, k > 0, ...),
+ * fixes dt and damping from the smallest grain, builds the neighbour list. */
+saren_status saren_world_prepare(saren_world *w, saren_error *err);
+
+/* Advance nsteps steps. Fails (SAREN_ESTATE) on a non-finite state. */
+saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err);
+
+saren_grains saren_world_grains(const saren_world *w);
+saren_world_stats saren_world_get_stats(const saren_world *w);
+void saren_world_reset_max_overlap(saren_world *w);
+
+/* Energy bookkeeping (for tests): kinetic, gravitational (relative to y = 0)
+ * and elastic (normal + tangential + rolling springs) energy [J]. */
+void saren_world_energy(const saren_world *w, double *kinetic, double *gravitational, double *elastic);
+
+/* 64-bit FNV-1a hash of positions and velocities (determinism tests). */
+unsigned long long saren_world_hash(const saren_world *w);
+
+#endif

@@ -1,0 +1,133 @@
+/* Contact forces: one pass over the pair list, one over the walls.
+ * Order per contact (fixed here, laws in saren/contact.h): geometry ->
+ * bridge state (form on overlap, rupture beyond 2 S_c) -> normal -> tangential
+ * -> rolling -> cohesion -> accumulate on both bodies. */
+#include <math.h>
+#include <string.h>
+
+#include "world_internal.h"
+
+typedef struct contact_out {
+  double fn_total; /* along -n on i (repulsive positive, cohesion subtracted) */
+  double ft;       /* along t on i */
+  double fr;       /* rolling resistance (torque on i is +R fr) */
+} contact_out;
+
+/* One contact. delta: overlap (may be negative if only bridged); R: effective
+ * radius; vn, vt, vr: normal approach, slip and rolling speeds. History in
+ * xi_t, xi_r, bridge. Returns 0 if the pair does not interact. */
+static inline int contact_law(const saren_world *w, double delta, double R, double vn, double vt, double vr,
+                              double *xi_t, double *xi_r, unsigned char *bridge, contact_out *o) {
+  double fc = 0.0;
+  if (delta > 0.0) {
+    if (w->wet) *bridge = 1;
+    double fn = saren_normal_force(w->k, w->eta, delta, vn);
+    o->ft = saren_capped_spring(w->kt, w->eta_t, w->def.mu * fn, vt, w->dt, xi_t);
+    o->fr = saren_capped_spring(w->kt, w->eta_t, w->def.mu_r * fn, vr, w->dt, xi_r);
+    if (*bridge) fc = saren_bridge_force(&w->bridge, R, -delta); /* overlapping: the s_min cap applies */
+    o->fn_total = fn - fc;
+    return 1;
+  }
+  *xi_t = 0.0;
+  *xi_r = 0.0;
+  if (*bridge) {
+    double gap = -delta;
+    if (gap < w->bridge.rupture) {
+      fc = saren_bridge_force(&w->bridge, R, gap);
+      o->fn_total = -fc;
+      o->ft = o->fr = 0.0;
+      return 1;
+    }
+    *bridge = 0; /* ruptured */
+  }
+  return 0;
+}
+
+void saren_dem_forces(saren_world *w) {
+  const int n = w->n;
+  double *restrict fx = w->fx, *restrict fy = w->fy, *restrict tq = w->tq;
+  const double *restrict x = w->x, *restrict y = w->y, *restrict vx = w->vx, *restrict vy = w->vy;
+  const double *restrict om = w->w, *restrict r = w->r;
+  memset(fx, 0, (size_t)n * sizeof *fx);
+  memset(fy, 0, (size_t)n * sizeof *fy);
+  memset(tq, 0, (size_t)n * sizeof *tq);
+  int contacts = 0, bridges = 0;
+  double max_overlap = w->stats.max_overlap;
+  const double extra = w->bridge.rupture;
+  pair_list *p = &w->pairs;
+  for (int k = 0; k < p->n; k++) {
+    const int i = p->i[k], j = p->j[k];
+    const double dx = x[j] - x[i], dy = y[j] - y[i], rs = r[i] + r[j];
+    const double d2 = dx * dx + dy * dy;
+    if (!p->bridge[k] || !(d2 < (rs + extra) * (rs + extra))) {
+      if (d2 >= rs * rs) { /* apart and not bridged (or beyond rupture) */
+        p->xi_t[k] = p->xi_r[k] = 0.0;
+        p->bridge[k] = 0;
+        continue;
+      }
+    }
+    const double d = sqrt(d2), inv = 1.0 / d;
+    const double nx = dx * inv, ny = dy * inv, tx = -ny, ty = nx;
+    const double delta = rs - d;
+    const double R = 2.0 * r[i] * r[j] / rs;
+    const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
+    const double vn = dvx * nx + dvy * ny;
+    const double vt = dvx * tx + dvy * ty + om[i] * r[i] + om[j] * r[j];
+    const double vr = R * (om[i] - om[j]);
+    contact_out o;
+    if (!contact_law(w, delta, R, vn, vt, vr, &p->xi_t[k], &p->xi_r[k], &p->bridge[k], &o)) continue;
+    if (delta > 0.0) {
+      contacts++;
+      if (delta > max_overlap) max_overlap = delta;
+    }
+    bridges += p->bridge[k];
+    const double Fx = -o.fn_total * nx + o.ft * tx, Fy = -o.fn_total * ny + o.ft * ty;
+    fx[i] += Fx; fy[i] += Fy;
+    fx[j] -= Fx; fy[j] -= Fy;
+    tq[i] += r[i] * o.ft + R * o.fr;
+    tq[j] += r[j] * o.ft - R * o.fr;
+  }
+  /* walls: closest point on the segment; the wall does not move */
+  for (int kw = 0; kw < w->nwalls; kw++) {
+    wall *wl = &w->walls[kw];
+    if (!wl->active) continue;
+    const double reach = w->r_max + extra;
+    for (int i = 0; i < n; i++) {
+      const double px = x[i] - wl->x0, py = y[i] - wl->y0;
+      /* cheap reject: distance to the segment's line */
+      const double perp = -px * wl->uy + py * wl->ux;
+      if (fabs(perp) > reach && !wl->bridge[i]) { wl->xi_t[i] = wl->xi_r[i] = 0.0; continue; }
+      double s = px * wl->ux + py * wl->uy;
+      if (s < 0.0) s = 0.0;
+      if (s > wl->len) s = wl->len;
+      /* vector from the closest wall point to the grain centre: n points from grain to wall */
+      const double qx = px - s * wl->ux, qy = py - s * wl->uy;
+      const double d2 = qx * qx + qy * qy;
+      if (d2 >= (r[i] + extra) * (r[i] + extra) || (d2 >= r[i] * r[i] && !wl->bridge[i])) {
+        wl->xi_t[i] = wl->xi_r[i] = 0.0;
+        wl->bridge[i] = 0;
+        continue;
+      }
+      const double d = sqrt(d2), inv = 1.0 / d;
+      const double nx = -qx * inv, ny = -qy * inv, tx = -ny, ty = nx;
+      const double delta = r[i] - d;
+      const double R = 2.0 * r[i]; /* sphere on a plane: harmonic-mean radius with r_j -> infinity */
+      const double vn = vx[i] * nx + vy[i] * ny;
+      const double vt = vx[i] * tx + vy[i] * ty + om[i] * r[i];
+      const double vr = R * om[i];
+      contact_out o;
+      if (!contact_law(w, delta, R, vn, vt, vr, &wl->xi_t[i], &wl->xi_r[i], &wl->bridge[i], &o)) continue;
+      if (delta > 0.0) {
+        contacts++;
+        if (delta > max_overlap) max_overlap = delta;
+      }
+      bridges += wl->bridge[i];
+      fx[i] += -o.fn_total * nx + o.ft * tx;
+      fy[i] += -o.fn_total * ny + o.ft * ty;
+      tq[i] += r[i] * o.ft + R * o.fr;
+    }
+  }
+  w->stats.contacts = contacts;
+  w->stats.bridges = bridges;
+  w->stats.max_overlap = max_overlap;
+}

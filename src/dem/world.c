@@ -1,0 +1,389 @@
+/* DEM world: grains, walls, parameters, integration (velocity Verlet). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "world_internal.h"
+
+/* Table 1 of the seed paper on Mars (dry). */
+saren_world_def saren_default_world_def(void) {
+  saren_world_def d;
+  memset(&d, 0, sizeof d);
+  d.gravity_x = 0.0;
+  d.gravity_y = -3.7;     /* Mars surface gravity [m s^-2] (paper §4) */
+  d.density = 2000.0;     /* Chojnacki et al. 2016 (paper Table 1) */
+  d.disk_mass = 0;
+  d.k = 1e6;              /* Nakashima et al. 2011 (paper Table 1) */
+  d.kt_ratio = 0.25;      /* paper Table 1 */
+  d.damping = 1.8;        /* paper Table 1 */
+  d.mu = 0.6;             /* paper §3.3 */
+  d.mu_r = 0.075;         /* paper §3.3 */
+  d.bridge_volume = 0.0;
+  d.surface_tension = 0.073; /* Liu et al. 2011 (paper Table 1) */
+  d.contact_angle = 20.0;    /* Roy et al. 2016 (paper Table 1) */
+  d.s_min = 0.5e-6;          /* paper §3.2: 2S = 1 um roughness cap */
+  d.dt_fraction = 1.0 / 50.0;
+  d.skin = 0.0;
+  d.sleep_speed = 0.0;
+  d.sleep_time = 0.0;
+  return d;
+}
+
+#define ALLOC(p, n) ((p) = calloc((size_t)(n), sizeof *(p)))
+
+saren_world *saren_world_create(const saren_world_def *def, int capacity, saren_error *err) {
+  if (capacity < 1) { saren_fail(err, SAREN_EINVAL, "world capacity %d must be >= 1", capacity); return NULL; }
+  saren_world *w = calloc(1, sizeof *w);
+  if (!w) { saren_fail(err, SAREN_ENOMEM, "out of memory"); return NULL; }
+  w->def = *def;
+  w->cap = capacity;
+  int ok = ALLOC(w->x, capacity) && ALLOC(w->y, capacity) && ALLOC(w->vx, capacity) && ALLOC(w->vy, capacity) &&
+           ALLOC(w->w, capacity) && ALLOC(w->fx, capacity) && ALLOC(w->fy, capacity) && ALLOC(w->tq, capacity) &&
+           ALLOC(w->r, capacity) && ALLOC(w->m, capacity) && ALLOC(w->inv_m, capacity) &&
+           ALLOC(w->inv_i, capacity) && ALLOC(w->x0, capacity) && ALLOC(w->y0, capacity) &&
+           ALLOC(w->fixed, capacity) && ALLOC(w->id, capacity) && ALLOC(w->still, capacity) &&
+           ALLOC(w->asleep, capacity);
+  if (!ok) { saren_world_destroy(w); saren_fail(err, SAREN_ENOMEM, "out of memory for %d grains", capacity); return NULL; }
+  w->need_rebuild = 1;
+  return w;
+}
+
+static void free_pairs(pair_list *p) {
+  free(p->i); free(p->j); free(p->xi_t); free(p->xi_r); free(p->bridge);
+  memset(p, 0, sizeof *p);
+}
+
+void saren_world_destroy(saren_world *w) {
+  if (!w) return;
+  free(w->x); free(w->y); free(w->vx); free(w->vy); free(w->w); free(w->fx); free(w->fy); free(w->tq);
+  free(w->r); free(w->m); free(w->inv_m); free(w->inv_i); free(w->x0); free(w->y0); free(w->fixed);
+  free(w->id); free(w->still); free(w->asleep);
+  for (int k = 0; k < w->nwalls; k++) { free(w->walls[k].xi_t); free(w->walls[k].xi_r); free(w->walls[k].bridge); }
+  free_pairs(&w->pairs);
+  free_pairs(&w->spare);
+  free(w->cell_head); free(w->cell_next);
+  free(w);
+}
+
+static void set_mass(saren_world *w, int i) {
+  double r = w->r[i], rho = w->def.density, m, I;
+  if (w->def.disk_mass) { /* disk of unit thickness (1 m): m = rho pi r^2, I = m r^2 / 2 */
+    m = rho * SAREN_PI * r * r;
+    I = 0.5 * m * r * r;
+  } else { /* sphere: m = rho 4/3 pi r^3, I = 2/5 m r^2 */
+    m = rho * 4.0 / 3.0 * SAREN_PI * r * r * r;
+    I = 0.4 * m * r * r;
+  }
+  w->m[i] = m;
+  w->inv_m[i] = w->fixed[i] ? 0.0 : 1.0 / m;
+  w->inv_i[i] = w->fixed[i] ? 0.0 : 1.0 / I;
+}
+
+int saren_world_add_grain(saren_world *w, double x, double y, double r, int fixed) {
+  if (w->n >= w->cap || !(r > 0.0) || !isfinite(r) || !isfinite(x) || !isfinite(y)) return -1;
+  int i = w->n++;
+  w->x[i] = x; w->y[i] = y; w->r[i] = r;
+  w->vx[i] = w->vy[i] = w->w[i] = 0.0;
+  w->fx[i] = w->fy[i] = w->tq[i] = 0.0;
+  w->fixed[i] = fixed ? 1 : 0;
+  w->id[i] = w->next_id++;
+  w->still[i] = 0.0;
+  w->asleep[i] = 0;
+  set_mass(w, i);
+  for (int k = 0; k < w->nwalls; k++) { w->walls[k].xi_t[i] = w->walls[k].xi_r[i] = 0.0; w->walls[k].bridge[i] = 0; }
+  w->need_rebuild = 1;
+  w->prepared = 0;
+  return i;
+}
+
+void saren_world_set_velocity(saren_world *w, int i, double vx, double vy, double omega) {
+  if (i < 0 || i >= w->n || w->fixed[i]) return;
+  w->vx[i] = vx; w->vy[i] = vy; w->w[i] = omega;
+  w->asleep[i] = 0; w->still[i] = 0.0;
+}
+
+int saren_world_add_wall(saren_world *w, double x0, double y0, double x1, double y1) {
+  if (w->nwalls >= SAREN_MAX_WALLS) return -1;
+  double dx = x1 - x0, dy = y1 - y0, len = sqrt(dx * dx + dy * dy);
+  if (!(len > 0.0)) return -1;
+  wall *wl = &w->walls[w->nwalls];
+  memset(wl, 0, sizeof *wl);
+  if (!ALLOC(wl->xi_t, w->cap) || !ALLOC(wl->xi_r, w->cap) || !ALLOC(wl->bridge, w->cap)) {
+    free(wl->xi_t); free(wl->xi_r); free(wl->bridge);
+    return -1;
+  }
+  wl->active = 1;
+  wl->x0 = x0; wl->y0 = y0; wl->x1 = x1; wl->y1 = y1;
+  wl->ux = dx / len; wl->uy = dy / len; wl->len = len;
+  for (int i = 0; i < w->n; i++) w->asleep[i] = 0;
+  return w->nwalls++;
+}
+
+void saren_world_remove_wall(saren_world *w, int id) {
+  if (id < 0 || id >= w->nwalls) return;
+  w->walls[id].active = 0;
+  for (int i = 0; i < w->n; i++) { w->asleep[i] = 0; w->still[i] = 0.0; }
+}
+
+void saren_world_set_domain(saren_world *w, double xmin, double xmax, double ymin, double ymax, double x_edge,
+                            double y_edge) {
+  w->has_domain = 1;
+  w->dxmin = xmin; w->dxmax = xmax; w->dymin = ymin; w->dymax = ymax;
+  w->x_edge = x_edge; w->y_edge = y_edge;
+}
+
+void saren_world_set_gravity(saren_world *w, double gx, double gy) {
+  w->def.gravity_x = gx;
+  w->def.gravity_y = gy;
+  for (int i = 0; i < w->n; i++) { w->asleep[i] = 0; w->still[i] = 0.0; }
+}
+
+/* Bridge law constants and the list cutoff follow from V. */
+static saren_status setup_bridge(saren_world *w, double V, saren_error *err) {
+  if (!isfinite(V) || V < 0.0)
+    return saren_fail(err, SAREN_EINVAL, "bridge volume %g m^3 must be finite and >= 0", V);
+  if (V > 0.0 && w->n > 0) {
+    /* the smallest effective radius of any pair is that of the two smallest grains: r_min */
+    saren_status st = saren_bridge_check(V, w->r_min, err);
+    if (st) return st;
+  }
+  double phi = w->def.contact_angle * SAREN_PI / 180.0;
+  w->bridge.volume = V;
+  w->bridge.gamma = w->def.surface_tension;
+  w->bridge.cos_phi = cos(phi);
+  w->bridge.s_min = w->def.s_min;
+  w->bridge.rupture = V > 0.0 ? saren_bridge_rupture(V, phi) : 0.0;
+  w->wet = V > 0.0;
+  w->def.bridge_volume = V;
+  return SAREN_OK;
+}
+
+saren_status saren_world_set_bridge_volume(saren_world *w, double V, saren_error *err) {
+  double old_extra = w->cutoff_extra;
+  saren_status st = setup_bridge(w, V, err);
+  if (st) return st;
+  w->cutoff_extra = w->bridge.rupture + w->skin;
+  if (w->cutoff_extra > old_extra) w->need_rebuild = 1;
+  if (!w->wet) { /* drying out completely removes every bridge */
+    for (int p = 0; p < w->pairs.n; p++) w->pairs.bridge[p] = 0;
+    for (int k = 0; k < w->nwalls; k++) memset(w->walls[k].bridge, 0, (size_t)w->n);
+  }
+  for (int i = 0; i < w->n; i++) { w->asleep[i] = 0; w->still[i] = 0.0; }
+  return SAREN_OK;
+}
+
+saren_status saren_world_prepare(saren_world *w, saren_error *err) {
+  const saren_world_def *d = &w->def;
+  if (w->n < 1) return saren_fail(err, SAREN_EINVAL, "world has no grains");
+  if (!(d->k > 0.0) || !isfinite(d->k)) return saren_fail(err, SAREN_EINVAL, "contact.k = %g must be > 0", d->k);
+  if (!(d->kt_ratio > 0.0)) return saren_fail(err, SAREN_EINVAL, "k_t/k = %g must be > 0", d->kt_ratio);
+  if (!(d->density > 0.0)) return saren_fail(err, SAREN_EINVAL, "density %g must be > 0", d->density);
+  if (d->damping < 0.0 || d->mu < 0.0 || d->mu_r < 0.0)
+    return saren_fail(err, SAREN_EINVAL, "damping, mu and mu_r must be >= 0");
+  if (!(d->dt_fraction > 0.0) || d->dt_fraction > 0.5)
+    return saren_fail(err, SAREN_EINVAL, "dt fraction %g of t_c must be in (0, 0.5]", d->dt_fraction);
+  double m_min = INFINITY;
+  w->r_max = 0.0;
+  w->r_min = INFINITY;
+  for (int i = 0; i < w->n; i++) {
+    set_mass(w, i);
+    if (w->m[i] < m_min) m_min = w->m[i];
+    if (w->r[i] > w->r_max) w->r_max = w->r[i];
+    if (w->r[i] < w->r_min) w->r_min = w->r[i];
+  }
+  w->k = d->k;
+  w->kt = d->kt_ratio * d->k;
+  /* paper Table 1: eta = 1.8 sqrt(m_min k), eta_t = 1.8 sqrt(m_min k_t) */
+  w->eta = d->damping * sqrt(m_min * w->k);
+  w->eta_t = d->damping * sqrt(m_min * w->kt);
+  /* undamped collision time of the smallest pair (reduced mass m_min/2) */
+  w->t_c = SAREN_PI * sqrt(0.5 * m_min / w->k);
+  w->dt = d->dt_fraction * w->t_c;
+  saren_status st = setup_bridge(w, d->bridge_volume, err);
+  if (st) return st;
+  w->skin = d->skin > 0.0 ? d->skin : 0.2 * w->r_max;
+  w->cutoff_extra = w->bridge.rupture + w->skin;
+  w->stats.dt = w->dt;
+  w->stats.t_c = w->t_c;
+  st = saren_dem_build_pairs(w, err);
+  if (st) return st;
+  saren_dem_forces(w);
+  w->prepared = 1;
+  return SAREN_OK;
+}
+
+/* Remove grains flagged in `remove`, keeping order (so pair order survives). */
+void saren_dem_compact(saren_world *w, const unsigned char *remove) {
+  int *map = malloc((size_t)w->n * sizeof *map);
+  int n = 0;
+  for (int i = 0; i < w->n; i++) {
+    if (remove[i]) { map[i] = -1; continue; }
+    map[i] = n;
+    if (n != i) {
+      w->x[n] = w->x[i]; w->y[n] = w->y[i]; w->vx[n] = w->vx[i]; w->vy[n] = w->vy[i]; w->w[n] = w->w[i];
+      w->fx[n] = w->fx[i]; w->fy[n] = w->fy[i]; w->tq[n] = w->tq[i];
+      w->r[n] = w->r[i]; w->m[n] = w->m[i]; w->inv_m[n] = w->inv_m[i]; w->inv_i[n] = w->inv_i[i];
+      w->x0[n] = w->x0[i]; w->y0[n] = w->y0[i]; w->fixed[n] = w->fixed[i]; w->id[n] = w->id[i];
+      w->still[n] = w->still[i]; w->asleep[n] = w->asleep[i];
+      for (int k = 0; k < w->nwalls; k++) {
+        wall *wl = &w->walls[k];
+        wl->xi_t[n] = wl->xi_t[i]; wl->xi_r[n] = wl->xi_r[i]; wl->bridge[n] = wl->bridge[i];
+      }
+    }
+    n++;
+  }
+  /* pairs: drop those with a removed grain, renumber the rest (order kept) */
+  pair_list *p = &w->pairs;
+  int q = 0;
+  for (int k = 0; k < p->n; k++) {
+    int a = map[p->i[k]], b = map[p->j[k]];
+    if (a < 0 || b < 0) continue;
+    p->i[q] = a; p->j[q] = b; p->xi_t[q] = p->xi_t[k]; p->xi_r[q] = p->xi_r[k]; p->bridge[q] = p->bridge[k];
+    q++;
+  }
+  p->n = q;
+  w->n = n;
+  free(map);
+}
+
+/* Grains outside the domain: removed over the edge (expected) or lost. */
+static void apply_domain(saren_world *w) {
+  if (!w->has_domain) return;
+  int any = 0;
+  for (int i = 0; i < w->n; i++) {
+    double x = w->x[i], y = w->y[i];
+    if (!(x >= w->dxmin && x <= w->dxmax && y >= w->dymin && y <= w->dymax)) { any = 1; break; }
+  }
+  if (!any) return;
+  unsigned char *rm = calloc((size_t)w->n, 1);
+  for (int i = 0; i < w->n; i++) {
+    double x = w->x[i], y = w->y[i];
+    if (x >= w->dxmin && x <= w->dxmax && y >= w->dymin && y <= w->dymax) continue;
+    rm[i] = 1;
+    if (x > w->x_edge && y < w->y_edge) w->stats.removed_edge++;
+    else w->stats.lost++;
+  }
+  saren_dem_compact(w, rm);
+  free(rm);
+}
+
+saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err) {
+  if (!w->prepared) {
+    saren_status st = saren_world_prepare(w, err);
+    if (st) return st;
+  }
+  const double dt = w->dt, hdt = 0.5 * dt;
+  const double sleep_v2 = w->def.sleep_speed * w->def.sleep_speed;
+  const int sleeping = w->def.sleep_speed > 0.0;
+  for (long s = 0; s < nsteps; s++) {
+    const double gx = w->def.gravity_x, gy = w->def.gravity_y;
+    int n = w->n;
+    /* kick (half) + drift */
+    for (int i = 0; i < n; i++) {
+      if (w->inv_m[i] == 0.0 || w->asleep[i]) continue;
+      w->vx[i] += hdt * (w->fx[i] * w->inv_m[i] + gx);
+      w->vy[i] += hdt * (w->fy[i] * w->inv_m[i] + gy);
+      w->w[i] += hdt * w->tq[i] * w->inv_i[i];
+      w->x[i] += dt * w->vx[i];
+      w->y[i] += dt * w->vy[i];
+    }
+    if (w->need_rebuild || saren_dem_needs_rebuild(w)) {
+      apply_domain(w);
+      saren_status st = saren_dem_build_pairs(w, err);
+      if (st) return st;
+      n = w->n;
+    }
+    saren_dem_forces(w);
+    /* kick (half); kinetic energy and speed bookkeeping; sleeping */
+    double ke = 0.0, v2max = 0.0;
+    long awake = 0;
+    for (int i = 0; i < n; i++) {
+      if (w->inv_m[i] == 0.0) continue;
+      if (w->asleep[i]) continue;
+      awake++;
+      w->vx[i] += hdt * (w->fx[i] * w->inv_m[i] + gx);
+      w->vy[i] += hdt * (w->fy[i] * w->inv_m[i] + gy);
+      w->w[i] += hdt * w->tq[i] * w->inv_i[i];
+      double v2 = w->vx[i] * w->vx[i] + w->vy[i] * w->vy[i];
+      double rot = w->w[i] * w->w[i] / w->inv_i[i];
+      ke += 0.5 * (w->m[i] * v2 + rot);
+      if (v2 > v2max) v2max = v2;
+      if (sleeping) {
+        double wr = w->w[i] * w->r[i];
+        if (v2 + wr * wr < sleep_v2) {
+          w->still[i] += dt;
+          if (w->still[i] >= w->def.sleep_time) { w->asleep[i] = 1; w->vx[i] = w->vy[i] = w->w[i] = 0.0; }
+        } else {
+          w->still[i] = 0.0;
+        }
+      }
+    }
+    if (!isfinite(ke))
+      return saren_fail(err, SAREN_ESTATE, "non-finite grain state at t = %g s (time step too large for k?)", w->time);
+    w->time += dt;
+    w->stats.steps++;
+    w->stats.particle_steps += awake;
+    w->stats.sleeping_steps += (long)(n - awake);
+    w->stats.kinetic = ke;
+    w->stats.max_speed = sqrt(v2max);
+  }
+  return SAREN_OK;
+}
+
+saren_grains saren_world_grains(const saren_world *w) {
+  saren_grains g = {w->n, w->x, w->y, w->vx, w->vy, w->w, w->r, w->m, w->fixed, w->id};
+  return g;
+}
+
+saren_world_stats saren_world_get_stats(const saren_world *w) {
+  saren_world_stats s = w->stats;
+  s.time = w->time;
+  s.n = w->n;
+  return s;
+}
+
+void saren_world_reset_max_overlap(saren_world *w) { w->stats.max_overlap = 0.0; }
+
+void saren_world_energy(const saren_world *w, double *kinetic, double *gravitational, double *elastic) {
+  double ke = 0.0, pe = 0.0, el = 0.0;
+  for (int i = 0; i < w->n; i++) {
+    if (w->inv_m[i] == 0.0) continue;
+    ke += 0.5 * w->m[i] * (w->vx[i] * w->vx[i] + w->vy[i] * w->vy[i]) + 0.5 * w->w[i] * w->w[i] / w->inv_i[i];
+    pe -= w->m[i] * (w->def.gravity_x * w->x[i] + w->def.gravity_y * w->y[i]);
+  }
+  const pair_list *p = &w->pairs;
+  for (int k = 0; k < p->n; k++) {
+    int i = p->i[k], j = p->j[k];
+    double dx = w->x[j] - w->x[i], dy = w->y[j] - w->y[i];
+    double delta = w->r[i] + w->r[j] - sqrt(dx * dx + dy * dy);
+    if (delta > 0.0) el += 0.5 * w->k * delta * delta;
+    el += 0.5 * w->kt * (p->xi_t[k] * p->xi_t[k] + p->xi_r[k] * p->xi_r[k]);
+  }
+  for (int k = 0; k < w->nwalls; k++) {
+    const wall *wl = &w->walls[k];
+    if (!wl->active) continue;
+    for (int i = 0; i < w->n; i++) {
+      double px = w->x[i] - wl->x0, py = w->y[i] - wl->y0;
+      double s = px * wl->ux + py * wl->uy;
+      if (s < 0.0) s = 0.0;
+      if (s > wl->len) s = wl->len;
+      double qx = px - s * wl->ux, qy = py - s * wl->uy;
+      double delta = w->r[i] - sqrt(qx * qx + qy * qy);
+      if (delta > 0.0) el += 0.5 * w->k * delta * delta;
+      el += 0.5 * w->kt * (wl->xi_t[i] * wl->xi_t[i] + wl->xi_r[i] * wl->xi_r[i]);
+    }
+  }
+  if (kinetic) *kinetic = ke;
+  if (gravitational) *gravitational = pe;
+  if (elastic) *elastic = el;
+}
+
+unsigned long long saren_world_hash(const saren_world *w) {
+  unsigned long long h = 1469598103934665603ULL;
+  const double *arrs[] = {w->x, w->y, w->vx, w->vy, w->w};
+  for (int a = 0; a < 5; a++) {
+    const unsigned char *b = (const unsigned char *)arrs[a];
+    for (size_t k = 0; k < (size_t)w->n * sizeof(double); k++) { h ^= b[k]; h *= 1099511628211ULL; }
+  }
+  return h;
+}

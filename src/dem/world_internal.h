@@ -1,0 +1,68 @@
+/* Private layout of saren_world (hot data in flat arrays). */
+#ifndef SAREN_DEM_WORLD_INTERNAL_H
+#define SAREN_DEM_WORLD_INTERNAL_H
+
+#include "saren/contact.h"
+#include "saren/dem.h"
+
+#define SAREN_MAX_WALLS 8
+
+/* Grain–grain pair list (sorted by (i, j), i < j) with contact history. */
+typedef struct pair_list {
+  int n, cap;
+  int *i, *j;
+  double *xi_t, *xi_r;    /* tangential and rolling spring displacements [m] */
+  unsigned char *bridge;  /* 1: a liquid bridge exists (formed on contact, kept until rupture) */
+} pair_list;
+
+typedef struct wall {
+  int active;
+  double x0, y0, x1, y1;   /* segment ends [m] */
+  double ux, uy, len;      /* unit direction and length */
+  /* per-grain history against this wall (indexed like the grains) */
+  double *xi_t, *xi_r;
+  unsigned char *bridge;
+} wall;
+
+struct saren_world {
+  saren_world_def def;
+  int n, cap, next_id;
+  /* hot state */
+  double *x, *y, *vx, *vy, *w;   /* position [m], velocity [m/s], angular velocity [rad/s] */
+  double *fx, *fy, *tq;          /* force [N], torque [N m] */
+  double *r, *m, *inv_m, *inv_i; /* radius, mass, 1/m, 1/I (0 for fixed grains) */
+  double *x0, *y0;               /* positions at the last neighbour-list build */
+  unsigned char *fixed;
+  int *id;
+  double *still;                 /* time a grain has been slower than sleep_speed [s] */
+  unsigned char *asleep;
+  /* walls */
+  wall walls[SAREN_MAX_WALLS];
+  int nwalls;
+  /* neighbours */
+  pair_list pairs, spare;
+  double skin, cutoff_extra;     /* list cutoff: r_i + r_j + cutoff_extra */
+  int *cell_head, *cell_next, ncx, ncy, ncell_cap;
+  double cell_size, cx0, cy0;
+  /* derived parameters */
+  double k, kt, eta, eta_t, dt, t_c, r_max, r_min;
+  saren_bridge_law bridge;
+  int wet;
+  /* domain */
+  int has_domain;
+  double dxmin, dxmax, dymin, dymax, x_edge, y_edge;
+  /* bookkeeping */
+  double time;
+  int prepared, need_rebuild;
+  saren_world_stats stats;
+};
+
+/* neighbor.c */
+saren_status saren_dem_build_pairs(saren_world *w, saren_error *err);
+int saren_dem_needs_rebuild(const saren_world *w);
+/* force.c */
+void saren_dem_forces(saren_world *w);
+/* world.c */
+void saren_dem_compact(saren_world *w, const unsigned char *remove);
+
+#endif

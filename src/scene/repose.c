@@ -1,0 +1,177 @@
+/* The seed paper's repose test (see saren/scene.h). */
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "saren/scene.h"
+
+/* Box of the paper (§3.3), in units of d_max */
+#define REPOSE_LEFT_WALL (-5.0)
+#define REPOSE_RIGHT_WALL 20.0
+#define REPOSE_MEASURE_X1 10.0   /* second measuring position */
+/* check the at-rest criterion every this many steps */
+#define REPOSE_CHECK_STEPS 200
+
+saren_repose_def saren_default_repose_def(void) {
+  saren_repose_def d;
+  memset(&d, 0, sizeof d);
+  d.world = saren_default_world_def();
+  d.count = 800;
+  d.mean_diameter = 250e-6;
+  d.diameter_spread = 50e-6;
+  d.cell_size = 2.0;
+  d.rest_speed = 0.01;
+  d.rest_time = 5.0;
+  d.settle_time_max = 5.0;
+  d.flow_time_max = 5.0;
+  d.seed = 1;
+  return d;
+}
+
+double saren_pile_angle(const double *x, const double *y, int n, double x_at, double half_width, double x_right) {
+  int best = -1;
+  for (int i = 0; i < n; i++)
+    if (fabs(x[i] - x_at) <= half_width && (best < 0 || y[i] > y[best])) best = i;
+  if (best < 0) return NAN;
+  return atan2(y[best], x_right - x[best]) * 180.0 / SAREN_PI;
+}
+
+static double wall_seconds(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Step until at rest or t_max; returns 1 if at rest. */
+static saren_status run_to_rest(saren_world *w, const saren_repose_def *d, int phase, double t_max, double g,
+                                int *at_rest, double *elapsed, saren_error *err) {
+  const double v_rest = d->rest_speed * sqrt(g * d->mean_diameter);
+  const double hold = d->rest_time * sqrt(d->mean_diameter / g);
+  const double t0 = saren_world_get_stats(w).time;
+  double still = 0.0;
+  *at_rest = 0;
+  long chunks = 0;
+  for (;;) {
+    saren_status st = saren_world_step(w, REPOSE_CHECK_STEPS, err);
+    if (st) return st;
+    saren_world_stats s = saren_world_get_stats(w);
+    if (s.max_speed < v_rest) still += REPOSE_CHECK_STEPS * s.dt;
+    else still = 0.0;
+    if (still >= hold) { *at_rest = 1; break; }
+    if (s.time - t0 >= t_max) break;
+    if (d->progress && (++chunks % 50) == 0) d->progress(d->progress_user, phase, s.time - t0);
+  }
+  *elapsed = saren_world_get_stats(w).time - t0;
+  return SAREN_OK;
+}
+
+saren_status saren_repose_run(const saren_repose_def *d, saren_repose_result *res, saren_error *err) {
+  memset(res, 0, sizeof *res);
+  double t_start = wall_seconds();
+  if (d->count < 1) return saren_fail(err, SAREN_EINVAL, "grains.count = %d must be >= 1", d->count);
+  if (!(d->mean_diameter > 0.0)) return saren_fail(err, SAREN_EINVAL, "grains.mean_diameter must be > 0");
+  if (d->diameter_spread < 0.0 || d->diameter_spread >= d->mean_diameter)
+    return saren_fail(err, SAREN_EINVAL, "grains.diameter_spread = %g m must be in [0, mean_diameter)",
+                      d->diameter_spread);
+  if (!(d->cell_size >= 1.0)) return saren_fail(err, SAREN_EINVAL, "prep.cell_size = %g must be >= 1 (d_max)", d->cell_size);
+  const double g = sqrt(d->world.gravity_x * d->world.gravity_x + d->world.gravity_y * d->world.gravity_y);
+  if (!(g > 0.0) || d->world.gravity_y >= 0.0) return saren_fail(err, SAREN_EINVAL, "gravity must point down (-y)");
+  const double dmax = d->mean_diameter + d->diameter_spread;
+  const double xl = REPOSE_LEFT_WALL * dmax, xr = REPOSE_RIGHT_WALL * dmax;
+  const double cell = d->cell_size * dmax;
+  const int per_row = (int)floor((xr - xl) / cell + 1e-9);
+  const int rows = (d->count + per_row - 1) / per_row;
+  const double top = rows * cell;
+
+  saren_world *w = saren_world_create(&d->world, d->count, err);
+  if (!w) return err ? err->status : SAREN_ENOMEM;
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  if (!rng) { saren_world_destroy(w); return saren_fail(err, SAREN_ENOMEM, "out of memory (rng)"); }
+  gsl_rng_set(rng, d->seed);
+  saren_status st = SAREN_OK;
+  for (int k = 0; k < d->count; k++) {
+    double diam = d->mean_diameter + d->diameter_spread * (2.0 * gsl_rng_uniform(rng) - 1.0);
+    double r = 0.5 * diam;
+    int row = k / per_row, col = k % per_row;
+    double cx = xl + col * cell, cy = row * cell;
+    /* centre uniformly where the grain fits inside its cell */
+    double x = cx + r + (cell - 2.0 * r) * gsl_rng_uniform(rng);
+    double y = cy + r + (cell - 2.0 * r) * gsl_rng_uniform(rng);
+    saren_world_add_grain(w, x, y, r, 0);
+  }
+  gsl_rng_free(rng);
+  saren_world_add_wall(w, xl, 0.0, xr, 0.0);                 /* floor, ends at the right wall */
+  saren_world_add_wall(w, xl, 0.0, xl, top + 10.0 * dmax);   /* left wall */
+  int right = saren_world_add_wall(w, xr, 0.0, xr, top + 10.0 * dmax);
+  /* domain: anything below the floor past its edge fell off; elsewhere it is lost */
+  saren_world_set_domain(w, xl - dmax, xr + 50.0 * dmax, -2.0 * dmax, top + 20.0 * dmax, xr, 0.0);
+
+  if ((st = saren_world_prepare(w, err))) goto done;
+  double elapsed;
+  if ((st = run_to_rest(w, d, 0, d->settle_time_max, g, &res->settled, &elapsed, err))) goto done;
+  res->settle_time = elapsed;
+  /* height of the pile's right face before the wall goes */
+  saren_grains gr = saren_world_grains(w);
+  double h_face0 = 0.0;
+  for (int i = 0; i < gr.n; i++)
+    if (gr.x[i] > xr - dmax && gr.y[i] > h_face0) h_face0 = gr.y[i];
+  saren_world_remove_wall(w, right);
+  saren_world_reset_max_overlap(w);
+  if ((st = run_to_rest(w, d, 1, d->flow_time_max, g, &res->at_rest, &elapsed, err))) goto done;
+  res->flow_time = elapsed;
+
+  gr = saren_world_grains(w);
+  saren_world_stats s = saren_world_get_stats(w);
+  res->theta_0 = saren_pile_angle(gr.x, gr.y, gr.n, 0.0, 0.5 * dmax, xr);
+  res->theta_10 = saren_pile_angle(gr.x, gr.y, gr.n, REPOSE_MEASURE_X1 * dmax, 0.5 * dmax, xr);
+  double h_face = 0.0;
+  for (int i = 0; i < gr.n; i++)
+    if (gr.x[i] > xr - dmax && gr.x[i] <= xr && gr.y[i] > h_face) h_face = gr.y[i];
+  res->flowed = !(h_face > 0.5 * h_face0);
+  res->theta_r = res->flowed ? 0.5 * (res->theta_0 + res->theta_10) : 90.0;
+  res->lost = s.lost;
+  res->removed = s.removed_edge;
+  res->remaining = gr.n;
+  res->max_overlap = s.max_overlap;
+  res->dt = s.dt;
+  res->t_c = s.t_c;
+  res->steps = s.steps;
+  res->particle_steps = s.particle_steps;
+  res->sleeping_steps = s.sleeping_steps;
+  res->rebuilds = s.rebuilds;
+  /* mean overlap in the final pile (contacts between grains) */
+  {
+    double sum = 0.0;
+    int cnt = 0;
+    for (int i = 0; i < gr.n; i++)
+      for (int j = i + 1; j < gr.n; j++) {
+        double dx = gr.x[j] - gr.x[i], dy = gr.y[j] - gr.y[i], rs = gr.r[i] + gr.r[j];
+        if (fabs(dx) < rs && fabs(dy) < rs) {
+          double dd = rs - sqrt(dx * dx + dy * dy);
+          if (dd > 0.0) { sum += dd; cnt++; }
+        }
+      }
+    res->mean_overlap_rest = cnt ? sum / cnt : 0.0;
+  }
+  if (d->keep_grains) {
+    res->n_final = gr.n;
+    res->x = malloc((size_t)gr.n * sizeof *res->x);
+    res->y = malloc((size_t)gr.n * sizeof *res->y);
+    res->r = malloc((size_t)gr.n * sizeof *res->r);
+    if (!res->x || !res->y || !res->r) { st = saren_fail(err, SAREN_ENOMEM, "out of memory"); goto done; }
+    memcpy(res->x, gr.x, (size_t)gr.n * sizeof *res->x);
+    memcpy(res->y, gr.y, (size_t)gr.n * sizeof *res->y);
+    memcpy(res->r, gr.r, (size_t)gr.n * sizeof *res->r);
+  }
+done:
+  saren_world_destroy(w);
+  res->wall_time = wall_seconds() - t_start;
+  return st;
+}
+
+void saren_repose_result_free(saren_repose_result *res) {
+  free(res->x); free(res->y); free(res->r);
+  res->x = res->y = res->r = NULL;
+}
