@@ -6,6 +6,4 @@ int cmd_climate(const cli_args *a) {
   return cli_error(a, "not implemented yet");
 }
 
-int cmd_ls(const cli_args *a) { return cli_error(a, "not implemented yet"); }
-
 int bench_climate(const cli_args *a) { return cli_error(a, "bench climate: not implemented yet"); }
