@@ -14,7 +14,9 @@
  *   tangential  xi_t += v_t dt; f_t = -(k_t xi_t + eta_t v_t), |f_t| <= mu f_n;
  *               while sliding the spring is truncated so k_t xi_t = -(f_t + eta_t v_t)
  *   rolling     xi_r += v_r dt, v_r = R (w_i - w_j); f_r = -(k_t xi_r + eta_t v_r),
- *               |f_r| <= mu_r f_n (same truncation); torque on i: +R f_r
+ *               |f_r| <= mu_r f_n (same truncation); torque on i: +R f_r, on j: -R f_r
+ *               (R = r for equal grains, as the paper's eq. 3 R_i |f_r|; at a wall the
+ *               arm is r_i, v_r = r_i w_i, so a grain on an incline rolls at tan = mu_r)
  *   cohesion    Willett et al. 2000 (Langmuir 16:9396, eq. 23 simplified as in the paper, eq. 7):
  *               f_c(S) = 2 pi gamma R cos(phi) / (1 + 2.1 S sqrt(R/V) + 10.0 S^2 R/V),
  *               S = half the surface separation; S < s_min (0.5 um, surface roughness,

@@ -114,7 +114,8 @@ void saren_dem_forces(saren_world *w) {
       const double R = 2.0 * r[i]; /* sphere on a plane: harmonic-mean radius with r_j -> infinity */
       const double vn = vx[i] * nx + vy[i] * ny;
       const double vt = vx[i] * tx + vy[i] * ty + om[i] * r[i];
-      const double vr = R * om[i];
+      /* rolling arm at a wall: the grain radius (paper eq. 3: torque R_i |f_r|) */
+      const double vr = r[i] * om[i];
       contact_out o;
       if (!contact_law(w, delta, R, vn, vt, vr, &wl->xi_t[i], &wl->xi_r[i], &wl->bridge[i], &o)) continue;
       if (delta > 0.0) {
@@ -124,7 +125,7 @@ void saren_dem_forces(saren_world *w) {
       bridges += wl->bridge[i];
       fx[i] += -o.fn_total * nx + o.ft * tx;
       fy[i] += -o.fn_total * ny + o.ft * ty;
-      tq[i] += r[i] * o.ft + R * o.fr;
+      tq[i] += r[i] * (o.ft + o.fr);
     }
   }
   w->stats.contacts = contacts;

@@ -1,6 +1,7 @@
 /* DEM world: grains, walls, parameters, integration (velocity Verlet). */
 #include <math.h>
 #include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "world_internal.h"
@@ -261,7 +262,10 @@ static void apply_domain(saren_world *w) {
     if (x >= w->dxmin && x <= w->dxmax && y >= w->dymin && y <= w->dymax) continue;
     rm[i] = 1;
     if (x > w->x_edge && y < w->y_edge) w->stats.removed_edge++;
-    else w->stats.lost++;
+    else {
+      w->stats.lost++;
+      if (getenv("SAREN_DEBUG_LOST")) fprintf(stderr, "lost grain id %d at (%g, %g) v (%g, %g) t %g\n", w->id[i], x, y, w->vx[i], w->vy[i], w->time);
+    }
   }
   saren_dem_compact(w, rm);
   free(rm);

@@ -105,8 +105,10 @@ saren_status saren_repose_run(const saren_repose_def *d, saren_repose_result *re
   saren_world_add_wall(w, xl, 0.0, xr, 0.0);                 /* floor, ends at the right wall */
   saren_world_add_wall(w, xl, 0.0, xl, top + 10.0 * dmax);   /* left wall */
   int right = saren_world_add_wall(w, xr, 0.0, xr, top + 10.0 * dmax);
-  /* domain: anything below the floor past its edge fell off; elsewhere it is lost */
-  saren_world_set_domain(w, xl - dmax, xr + 50.0 * dmax, -2.0 * dmax, top + 20.0 * dmax, xr, 0.0);
+  /* domain: a grain whose centre drops d_max below the floor within 2 d_max of
+   * its edge went over the edge (wet grains may swing around the corner before
+   * they drop); anywhere else it went through a wall or the floor: lost */
+  saren_world_set_domain(w, xl - dmax, xr + 50.0 * dmax, -dmax, top + 20.0 * dmax, xr - 2.0 * dmax, 0.0);
 
   if ((st = saren_world_prepare(w, err))) goto done;
   double elapsed;
