@@ -1,1 +1,2 @@
-# coupling
+# coupling: table-mode slope, calibration table, V(t) sources, season driver, pulses, compare
+target_sources(saren PRIVATE calib.c slope.c vsource.c season.c pulse.c compare.c ncread.c)

@@ -1,0 +1,192 @@
+/* saren/coupling.h — climate-to-slope coupling from event to event, the pulse
+ * detector, season metrics and the comparison with observed windows.
+ *
+ * Coupling (design §3). The bridge volume V(t) at the slope's sensitive depth
+ * comes from an abstract source (saren_vsource): the real climate (bound in
+ * src/coupling when saren/climate.h offers advance-to-event), a `saren
+ * climate` output file, or a prescribed function (tests). The driver asks the
+ * source to advance to the next output time or to the first time V reaches a
+ * threshold, whichever comes first. The thresholds are the events:
+ *   - V has changed by more than v_frac (or v_abs) since the last event;
+ *   - V has fallen to V*, where θc(V*) equals the steepest sand slope (found
+ *     by inverting the calibration table), i.e. θc(V(t)) falls to the slope.
+ * After each stop the slope relaxes at θc(V), θr(V); wet deposition of
+ * q_dep * (humid time) is applied first.
+ *
+ * Time: model time t [s] (saren/orbit.h: seconds since Ls = 0 of the model
+ * year) unless the source says otherwise. Ls in degrees. */
+#ifndef SAREN_COUPLING_H
+#define SAREN_COUPLING_H
+
+#include "saren/common.h"
+#include "saren/slope.h"
+
+/* ---- V(t) sources ---------------------------------------------------------- */
+
+typedef struct saren_vstate {
+  double t;        /* time reached [s] */
+  double ls;       /* Ls there [deg, 0..360) */
+  double v;        /* bridge volume at the sensitive depth [m^3] */
+  double humid_s;  /* time within the last advance counted as humid [s] (0 from query) */
+  int crossed;     /* 0: reached t_stop; -1: V fell to v_lo; +1: V rose to v_hi */
+} saren_vstate;
+
+typedef struct saren_vsource {
+  void *self;
+  /* Advance from the current time to t_stop, stopping earlier at the first
+   * time V <= v_lo (falling) or V >= v_hi (rising); NaN disables a threshold.
+   * The source counts humid time by its own rule (e.g. sols whose maximum
+   * surface RH reaches a threshold). */
+  saren_status (*advance)(void *self, double t_stop, double v_lo, double v_hi, saren_vstate *st, saren_error *err);
+  /* State at the current time, without advancing. */
+  saren_status (*query)(void *self, saren_vstate *st, saren_error *err);
+  void (*destroy)(void *self);
+  double t_start, t_end;          /* available time range [s] */
+  char time_units[128];           /* CF units of t ("seconds since ...") */
+  char name[SAREN_STR_MAX];       /* what it is, for the output's attributes */
+} saren_vsource;
+
+/* A prescribed source: V = v(t, ctx), Ls = ls(t, ctx) (NULL: saren_orbit_ls),
+ * humid(t, ctx) != 0 while humid (NULL: never). Crossings are bracketed on a
+ * grid of dt_sample and refined by bisection to tol_t [s]; the stop is placed
+ * on the far side of the threshold (V(t_stop) <= v_lo). Humid time is summed
+ * on the same grid (midpoint rule). */
+typedef double (*saren_vfunc)(double t, void *ctx);
+saren_status saren_vsource_func(saren_vsource *src, saren_vfunc v, saren_vfunc ls, saren_vfunc humid, void *ctx,
+                                double t_start, double t_end, double dt_sample, double tol_t, saren_error *err);
+
+/* A source read from a `saren climate` NetCDF output: time(time) [s],
+ * ls(time) [deg], depth(depth) [m], <v_var>(time, depth) [m^3] and, if
+ * present, <rh_var>(time, depth) (fraction 0..1, depth index 0 = surface).
+ * V at `depth` is linear in depth between layers and linear in time between
+ * records (so crossings are exact for that interpolant). A sol is humid when
+ * its maximum surface RH is >= rh_min; humid sols count in full. */
+saren_status saren_vsource_file(saren_vsource *src, const char *path, const char *v_var, const char *rh_var,
+                                double depth, double rh_min, saren_error *err);
+
+void saren_vsource_free(saren_vsource *src);
+
+/* ---- season driver ------------------------------------------------------------ */
+
+typedef struct saren_season_def {
+  double t_start, t_end;  /* [s]; NaN: the source's range */
+  double output_dt;       /* regular output spacing [s] (events add records) */
+  double v_frac;          /* relative change of V that makes an event [-] */
+  double v_abs;           /* smallest change of V that makes an event [m^3] */
+  double q_dep;           /* wet deposition while humid [m s^-1] */
+  double track_max_age;   /* [s]; 0: tracks last until covered */
+  long max_steps;         /* guard against a source that never advances */
+} saren_season_def;
+
+void saren_season_def_default(saren_season_def *d);
+
+typedef struct saren_season_rec {
+  double t, ls, v, theta_c, theta_r, steepest, rsl_length, volume;
+  int event;              /* 1: this record is a coupling event, 0: a regular output */
+} saren_season_rec;
+
+typedef struct saren_flow_event {
+  double t, ls, v, mass, volume, x_top, x_runout, runout; /* runout = x_runout - x_top [m] */
+} saren_flow_event;
+
+typedef struct saren_season_out {
+  int nrec, caprec;
+  saren_season_rec *rec;
+  double *thickness;      /* nrec x ncell, row per record [m] */
+  int ncell;
+  int nflow, capflow;
+  saren_flow_event *flow;
+  long nevents;           /* coupling events (threshold crossings) */
+  long ntheta_events;     /* of which θc reached the steepest slope */
+  double deposited;       /* total deposited sand [m^3 per m] */
+} saren_season_out;
+
+void saren_season_out_free(saren_season_out *o);
+
+/* Progress callback (may be NULL): fraction done 0..1 and the current state. */
+typedef void (*saren_season_progress)(double frac, const saren_vstate *st, void *ctx);
+
+/* Run the coupled season: initial settling at θr(V(t_start)) (no tracks),
+ * then event to event until t_end. The slope is modified in place. */
+saren_status saren_season_run(const saren_season_def *def, saren_vsource *src, const saren_calib *cal,
+                              saren_slope *slope, saren_season_out *out, saren_season_progress progress,
+                              void *progress_ctx, saren_error *err);
+
+/* ---- pulses, metrics, comparison -------------------------------------------- */
+
+/* Pulse detector. A pulse is an episode in which the (median-smoothed) RSL
+ * length rises by at least min_step [m] within window [deg Ls]; overlapping
+ * windows merge into one episode. Smoothing: running median over
+ * +-smooth [deg Ls] (0: none), which removes spikes and noise but keeps steps. */
+typedef struct saren_pulse_def {
+  double min_step;   /* [m] */
+  double window;     /* [deg Ls] */
+  double smooth;     /* [deg Ls] */
+} saren_pulse_def;
+
+void saren_pulse_def_default(saren_pulse_def *d);
+
+typedef struct saren_pulse {
+  double ls;         /* Ls where the smoothed length crosses half of the episode's rise [deg, 0..360) */
+  double ls_start, ls_end; /* episode bounds [deg, 0..360) */
+  double rise;       /* lengthening in the pulse [m] */
+  double length;     /* smoothed RSL length at the end of the pulse [m] */
+} saren_pulse;
+
+/* ls[] may wrap at 360 (it is unwrapped internally; it must advance).
+ * Writes up to max pulses; returns the number found (may exceed max), or -1
+ * on bad input (n < 1, NaN, ls going backwards). */
+int saren_pulses_detect(const saren_pulse_def *d, const double *ls, const double *len, int n, saren_pulse *out,
+                        int max);
+
+/* Signed Ls difference a - b wrapped into (-180, 180] [deg]. */
+double saren_ls_diff(double a, double b);
+
+/* Season timing from an RSL length series (NaN where undefined):
+ *  onset: first Ls where the length becomes > 0;
+ *  stop:  first Ls where it reaches 99% of its maximum (lengthening ends);
+ *  fade:  first Ls after the maximum where it falls to <= fade_frac * maximum. */
+typedef struct saren_season_metrics {
+  double onset_ls, stop_ls, fade_ls, max_length;
+} saren_season_metrics;
+
+void saren_season_metrics_compute(const double *ls, const double *len, int n, double fade_frac,
+                                  saren_season_metrics *m);
+
+/* Observed windows of a site (climate/<site>_obs.ini). NaN / -1: not observed. */
+typedef struct saren_obs {
+  char site[SAREN_STR_MAX];
+  char source[SAREN_STR_MAX];
+  double onset_ls, onset_sd;   /* appearance / start of lengthening [deg] */
+  double stop_ls, stop_sd;     /* end of lengthening [deg] */
+  double fade_ls, fade_sd;     /* faded [deg] */
+  int pulse_count;             /* -1: unknown */
+  saren_list pulse_ls;         /* observed pulse Ls [deg]; n = 0 if unknown */
+} saren_obs;
+
+/* Read an observations file (keys documented in docs/season.md). */
+saren_status saren_obs_load(saren_obs *o, const char *path, saren_error *err);
+
+/* Predicted against observed. diff = saren_ls_diff(pred, obs), NaN if either is. */
+typedef struct saren_comparison {
+  saren_season_metrics pred;
+  int pred_pulse_count;
+  double pred_pulse_ls[SAREN_LIST_MAX];
+  saren_obs obs;
+  double onset_diff, stop_diff, fade_diff;
+  int pulse_count_diff;                 /* pred - obs; 0 if obs unknown */
+  double pulse_ls_diff[SAREN_LIST_MAX]; /* per observed pulse: nearest predicted - observed */
+} saren_comparison;
+
+void saren_compare_compute(const saren_season_metrics *pred, const double *pulse_ls, int npulse, const saren_obs *obs,
+                           saren_comparison *c);
+
+/* Read a season file (ls, rsl_length, pulse_ls) and compute the comparison. */
+saren_status saren_compare_file(const char *season_path, const saren_obs *obs, double fade_frac,
+                                saren_comparison *c, saren_error *err);
+
+/* Write the comparison as global attributes compare_* into the file: a copy is
+ * edited and renamed over the original only when everything succeeded. */
+saren_status saren_compare_write(const char *season_path, const saren_comparison *c, saren_error *err);
+
+#endif

@@ -1,0 +1,154 @@
+/* saren/slope.h — table-mode slope model: a 1D sand-thickness model on a
+ * bedrock profile, driven by a calibration table θc(V), θr(V).
+ *
+ * Geometry. x is the horizontal distance downslope [m], z the elevation [m].
+ * Cells i = 0..n-1 of horizontal width dx have bedrock elevation zb[i] (the
+ * profile interpolated linearly at the cell centre) and sand thickness
+ * h[i] >= 0 (vertical, m); h = 0 is exposed bedrock. The free surface is
+ * eta = zb + h. Interface i joins cells i and i+1; its free-surface slope is
+ * s_i = (eta_i - eta_{i+1}) / dx (positive downhill), its angle atan(s_i).
+ * Only interfaces with sand in the upper cell (h_i > SAREN_SLOPE_HEPS) count
+ * as sand slopes: bare bedrock cannot fail.
+ *
+ * Avalanche rule (design §3, table mode; the seed paper's §2, after Liu et
+ * al. 2005): a flow starts where a sand slope reaches θc(V); it moves sand
+ * downslope, cell to cell, until the slope of every interface it disturbed is
+ * θr(V) or the upper cell is bare. Interfaces steeper than θr but below θc
+ * that the flow does not reach stay as they are (hysteresis: the reason for
+ * pulses). The domain is closed: sand never leaves the last cell, so sand
+ * volume is conserved exactly by avalanches (tested).
+ *
+ * Tracks. A cell through which at least track_min of sand (thickness) passed
+ * in a flow gets a fresh track (time of the flow, cover 0). Wet deposition
+ * adds cover; cover >= h_cover erases the track. RSL length = planimetric
+ * extent from the uppermost to the downslope-most uncovered track cell (as
+ * lengths are measured on HiRISE orthoimages).
+ *
+ * Calibration table. θc(V), θr(V) [deg] on bridge volumes V [m^3] (as written
+ * by `saren calibrate`): interpolated in log V (GSL Steffen, monotone, for
+ * >= 3 nonzero nodes; linear otherwise), linearly in V between V = 0 and the
+ * smallest nonzero V, held constant above the largest V (liquid saturation,
+ * Samadani & Kudrolli 2001 via the seed paper).
+ *
+ * Ownership: saren_calib_* and saren_slope_* allocate; the matching _free
+ * releases. Evaluators are const and thread-safe. Angles in degrees. */
+#ifndef SAREN_SLOPE_H
+#define SAREN_SLOPE_H
+
+#include "saren/common.h"
+#include "saren/config.h"
+
+/* Sand thinner than this [m] counts as bare bedrock (numerical zero). */
+#define SAREN_SLOPE_HEPS 1e-12
+
+/* ---- calibration table ---------------------------------------------------- */
+
+typedef struct saren_calib {
+  int n;              /* nodes, V strictly increasing */
+  double *v;          /* bridge volume [m^3], >= 0 */
+  double *theta_c;    /* critical angle [deg] */
+  double *theta_r;    /* repose angle [deg] */
+  double *theta_c_sd; /* spread (std over seeds) [deg]; NaN if the table has none */
+  double *theta_r_sd;
+  char source[SAREN_STR_MAX]; /* file it came from, for messages and attributes */
+  void *priv;         /* GSL state (private) */
+} saren_calib;
+
+/* Build from arrays (copied). sd arrays may be NULL. Checks: n >= 1, V >= 0
+ * strictly increasing, finite angles in (0, 90], θr <= θc at every node. */
+saren_status saren_calib_init(saren_calib *c, int n, const double *v, const double *theta_c,
+                              const double *theta_r, const double *theta_c_sd, const double *theta_r_sd,
+                              saren_error *err);
+
+/* Read a `saren calibrate` table: variables volume(volume) [m^3],
+ * theta_c(volume), theta_r(volume) in degrees (units "degree(s)" or "rad"),
+ * optional spread theta_c_std/theta_r_std (also *_sd, *_spread). */
+saren_status saren_calib_read(saren_calib *c, const char *path, saren_error *err);
+
+/* Write a table in the same layout (for tests and tools). title names what
+ * the numbers are (e.g. "synthetic test table, not a calibration"). */
+saren_status saren_calib_write(const saren_calib *c, const char *path, const char *title, saren_error *err);
+
+void saren_calib_free(saren_calib *c);
+
+/* θc(V), θr(V) [deg] (V < 0 is treated as 0). */
+double saren_calib_theta_c(const saren_calib *c, double v);
+double saren_calib_theta_r(const saren_calib *c, double v);
+
+/* Largest V* in [0, v_from) with θc(V*) <= theta (deg), i.e. where θc falls to
+ * theta as V decreases from v_from; bisection to 1e-9 relative in V.
+ * Returns 1 and sets *v_star if found, 0 if θc stays above theta down to V = 0. */
+int saren_calib_theta_c_falls_to(const saren_calib *c, double theta, double v_from, double *v_star);
+
+/* ---- slope model ---------------------------------------------------------- */
+
+/* Definition with documented defaults (saren_slope_def_default). */
+typedef struct saren_slope_def {
+  saren_list profile_x; /* bedrock profile: horizontal distance downslope [m], strictly increasing */
+  saren_list profile_z; /* bedrock elevation at those points [m] */
+  double dx;            /* cell width [m] */
+  double h0;            /* initial sand thickness before the first settling [m] */
+  double rho_bulk;      /* bulk density of the sand [kg m^-3] (mass moved per m of slope width) */
+  double track_min;     /* sand thickness passing through a cell that marks a track [m] */
+  double h_cover;       /* deposit on a track that erases it [m] */
+} saren_slope_def;
+
+/* Defaults: a concave RSL-like slope 300 m long and 150 m high (cliff/outcrop
+ * 60° at the top, then 45, 40, 37, 34, 31, 28, 24, 18, 10°), dx = 1 m,
+ * h0 = 0.3 m, rho_bulk = 1600, track_min = 1e-3, h_cover = 1e-4 (see
+ * docs/season.md for the sources and assumptions). */
+void saren_slope_def_default(saren_slope_def *d);
+
+typedef struct saren_slope {
+  int n;            /* cells */
+  double dx;        /* [m] */
+  double rho_bulk, track_min, h_cover;
+  double *x;        /* cell centres [m] */
+  double *zb;       /* bedrock elevation [m] */
+  double *h;        /* sand thickness [m] */
+  double *track_t;  /* time of the last flow through the cell [s]; NaN: no track */
+  double *cover;    /* deposit on the track since it formed [m] */
+  double *flux;     /* scratch: sand passed through each cell in the current flow [m] */
+  double *h_old;    /* scratch */
+  unsigned char *active; /* scratch: interfaces in motion */
+} saren_slope;
+
+/* One flow (avalanche). Zeroed when nothing moved. */
+typedef struct saren_flow {
+  double volume;    /* sand moved (eroded = deposited) [m^3 per m of slope width] */
+  double mass;      /* volume * rho_bulk [kg per m of slope width] */
+  int i_top;        /* uppermost cell that lost sand; -1 if none */
+  int i_runout;     /* downslope-most cell reached (track cell); -1 if none */
+  double x_top, x_runout; /* their centres [m]; NaN if none */
+  long transfers;   /* cell-to-cell transfers done (cost) */
+} saren_flow;
+
+/* Allocate cells from the definition; h = h0 everywhere, no tracks. */
+saren_status saren_slope_create(saren_slope *s, const saren_slope_def *d, saren_error *err);
+void saren_slope_free(saren_slope *s);
+
+/* Relax the slope at the angles θc, θr [deg] (θr <= θc). settle = 0: a flow
+ * starts only where a sand slope is >= θc; settle = 1: every sand slope
+ * steeper than θr relaxes (initial settling of deposited wet grains; marks no
+ * tracks). Moved cells get track time t. Returns the flow in *flow (may be NULL). */
+saren_status saren_slope_relax(saren_slope *s, double theta_c, double theta_r, int settle, double t,
+                               saren_flow *flow, saren_error *err);
+
+/* Steepest sand slope [deg]; -90 if no cell holds sand. *at (may be NULL) = interface index. */
+double saren_slope_steepest(const saren_slope *s, int *at);
+
+/* Total sand volume [m^3 per m of width] = sum h dx. */
+double saren_slope_volume(const saren_slope *s);
+
+/* Wet deposition of thickness dh [m]: sand grows by dh in every cell whose
+ * steeper adjacent free-surface slope is below theta_max (deg; θr of the wet
+ * grains), and every track gains dh of cover (fines settle on the whole track,
+ * seed paper fig. d); tracks with cover >= h_cover are erased. Returns the
+ * sand volume added [m^3 per m]. */
+double saren_slope_deposit(saren_slope *s, double dh, double theta_max);
+
+/* RSL length [m]: planimetric extent of the uncovered tracks (0 if none).
+ * max_age [s] > 0 also drops tracks older than that at time t. */
+double saren_slope_rsl_length(const saren_slope *s, double t, double max_age);
+
+#endif
