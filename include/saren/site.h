@@ -95,7 +95,8 @@ typedef struct saren_site {
 } saren_site;
 
 /* Set *s to the defaults (required numbers NaN, strings "") and fill keys[0..]
- * with the site schema pointing into *s. Returns the number of keys filled
+ * with the site schema pointing into *s (*s must not hold prepared state:
+ * call saren_site_free first when reusing a site). Returns the number of keys filled
  * (SAREN_SITE_NKEYS), or -1 if max < SAREN_SITE_NKEYS. */
 int saren_site_keys(saren_site *s, saren_key *keys, int max);
 

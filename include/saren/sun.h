@@ -15,9 +15,10 @@
  *            ε·σ·T_flat⁴ (T_flat given by the caller's flat column).
  * Dust (site tau_scaling = linear): f_IR and f_scat are both multiplied by
  * τ(Ls)/τ_ref (the defaults 0.04/0.02 stand for τ_ref); the total is capped
- * at 0.95 keeping their ratio. An assumption of Saren, documented in
- * docs/: it keeps the design's closed form, dims the beam with τ, and raises
- * diffuse and IR together with it.
+ * at 0.95 keeping their ratio. An assumption of Saren (not a published
+ * law): it keeps the design's closed form, dims the beam with τ, and raises
+ * diffuse and IR together with it; τ_ref (default 0.3) is assumed to be the
+ * opacity the 0.04/0.02 defaults stand for.
  *
  * Time: model time t [s] (saren/orbit.h). The site's local mean solar time is
  * 24 h·frac(t/sol): hour angle h = 2π·frac(t/sol) − π (0 at noon, positive in
