@@ -9,7 +9,7 @@
  *    24 h · frac(t / sol).
  *  - CALENDAR: a UTC date -> Ls, Mars Year, MSD, LMST by the AM2000/Mars24
  *    series (saren_mars_time_from_iso), to place HiRISE images on the model
- *    axis (saren_orbit_time_of_ls(mt.ls_deg) gives the model t of that Ls).
+ *    axis (mt.model_t: same Ls within half a sol, same local mean time).
  * The two agree in Ls to a few tenths of a degree (the calendar includes
  * planetary perturbations and the model orbit does not).
  *
@@ -66,7 +66,9 @@ typedef struct saren_mars_time {
   double r_au;       /* heliocentric distance [AU] (AM2000 series) */
   double decl_deg;   /* planetographic solar declination [deg] (AM2000) */
   double lon_east_deg; /* the longitude used [deg E] */
-  double model_t;    /* saren_orbit_time_of_ls(ls_deg): model-axis time [s] */
+  double model_t;    /* model-axis time [s] of this instant at this longitude: the t
+                        within half a sol of saren_orbit_time_of_ls(ls_deg) whose model
+                        local time 24 h·frac(t/sol) equals lmst_h; in [−sol/2, year+sol/2) */
 } saren_mars_time;
 
 /* Parse an ISO 8601 UTC date ("2015-02-09", "2015-02-09T12:00:00Z",

@@ -29,8 +29,8 @@ int cmd_ls(const cli_args *a) {
            "  DATE            ISO 8601 UTC: 2015-02-09, 2015-02-09T12:00:00Z, 2011-07-08T14:05Z\n"
            "                  (a date without a time means 12:00 UTC)\n"
            "  longitude=DEG   east longitude in degrees, -360..360 (default 0); also site.longitude=DEG\n\n"
-           "The last line, model_t, is the time [s since Ls 0] at which the Keplerian model orbit of\n"
-           "`saren climate` reaches the same Ls.\n");
+           "The last line, model_t, places the instant on the model axis of `saren climate` [s since\n"
+           "Ls 0 of a model year]: the same Ls (within half a sol) and the same local mean solar time.\n");
     return 0;
   }
   if (!a->config) return cli_error(a, "missing DATE (ISO 8601 UTC, e.g. 2015-02-09T12:00:00Z); try --help");

@@ -180,7 +180,9 @@ void saren_mars_time_from_jd(double jd_ut, double lon_east_deg, saren_mars_time 
   out->r_au = o.r_au;
   out->decl_deg = o.decl;
   out->lon_east_deg = lon_east_deg;
-  out->model_t = saren_orbit_time_of_ls(o.ls);
+  /* model axis: nearest t to the time of this Ls with the same local mean time */
+  double t0 = saren_orbit_time_of_ls(o.ls) / SAREN_MARS_SOL_S, lt = lmst / 24.0;
+  out->model_t = (floor(t0 - lt + 0.5) + lt) * SAREN_MARS_SOL_S;
 }
 
 /* Read exactly n digits. */

@@ -198,7 +198,11 @@ static void calendar(void) {
   CHECK_NEAR(lsbest, 251.1, 0.5, "AM2000 calendar: Ls of minimum r");
   /* the calendar Ls and the model-axis inverse agree */
   saren_mars_time_from_iso("2015-02-09", 0, &mt, &err);
-  CHECK_NEAR(dls(saren_orbit_ls(mt.model_t), mt.ls_deg), 0.0, 1e-9, "model_t reaches the calendar Ls");
+  saren_mars_time_from_iso("2015-02-09T12:00:00Z", 202.3, &mt, &err);
+  double lt = 24.0 * (mt.model_t / SAREN_MARS_SOL_S - floor(mt.model_t / SAREN_MARS_SOL_S));
+  CHECK_NEAR(lt, mt.lmst_h, 1e-9, "model_t has the site's LMST as model local time");
+  CHECK(fabs(dls(saren_orbit_ls(mt.model_t), mt.ls_deg)) < 0.45, "model_t within half a sol (<= 0.3 deg) + orbit difference of the calendar Ls (%.3f vs %.3f)",
+        saren_orbit_ls(mt.model_t), mt.ls_deg);
 
   /* malformed dates: refused, one line naming the date */
   static const char *bad[] = {"2015-02-30", "2015-2-9", "hello", "2015-02-09T25:00", "2015-02-09T12:00+02:00",
