@@ -204,6 +204,21 @@ static void calendar(void) {
   CHECK(fabs(dls(saren_orbit_ls(mt.model_t), mt.ls_deg)) < 0.45, "model_t within half a sol (<= 0.3 deg) + orbit difference of the calendar Ls (%.3f vs %.3f)",
         saren_orbit_ls(mt.model_t), mt.ls_deg);
 
+  /* the Keplerian model axis follows the AM2000 calendar over MY32: find the
+   * JD of Ls 0 by bisection, then compare Ls daily for a Mars year */
+  double ja = 2456500.0, jb = 2456520.0;
+  for (int i = 0; i < 60; i++) {
+    double jc = 0.5 * (ja + jb);
+    saren_mars_time_from_jd(jc, 0, &mt);
+    if (mt.ls_deg > 180) ja = jc; else jb = jc;
+  }
+  double jd0 = 0.5 * (ja + jb), wdiff = 0;
+  for (int d = 0; d < 687; d++) {
+    saren_mars_time_from_jd(jd0 + d, 0, &mt);
+    wdiff = fmax(wdiff, fabs(dls(saren_orbit_ls(86400.0 * d), mt.ls_deg)));
+  }
+  CHECK(wdiff < 0.05, "model Ls vs AM2000 Ls over MY32 (daily): worst %.3f deg", wdiff);
+
   /* malformed dates: refused, one line naming the date */
   static const char *bad[] = {"2015-02-30", "2015-2-9", "hello", "2015-02-09T25:00", "2015-02-09T12:00+02:00",
                               "2015-02-09x", "2015-13-01", "", "2015-02-09T12", "2015-02-09T12:00:0"};
