@@ -1,0 +1,168 @@
+/* saren/climate.h — one site's subsurface climate and liquid-bridge water V(z, t).
+ *
+ * A 1D column of N layers (geometric grid, ~1 mm at the surface to ~1 m) holds
+ * per layer j the regolith temperature T_j [K], the pore water-vapour density
+ * rho_j [kg m^-3 of pore gas] and the bridge water w_j [kg per m^3 of bulk
+ * regolith]; V_j = w_j / (rho_w n_c) is the water volume of one bridge, n_c the
+ * number of grain contacts per m^3. The equations, parameters and sources are
+ * in docs/climate.md; the numerics (CVODE BDF, banded Jacobian, roots for the
+ * bridge phase switches) and the speed/error study in docs/climate-numerics.md.
+ *
+ * Time is MODEL TIME t [s] of saren/orbit.h (seconds since Ls = 0, local mean
+ * midnight at the site at t = 0); it may run over many years.
+ *
+ * Use (the coupling of issue 4):
+ *   saren_climate_def def = saren_default_climate_def();
+ *   def.rtol = 1e-6; ...
+ *   saren_climate *c = saren_climate_create(&site, &def, &err);  // site: prepared
+ *   saren_climate_set_volume_threshold(c, 0.02, 1e-18, &err);      // optional
+ *   while (saren_climate_time(c) < t_end) {
+ *     double te; int kind;
+ *     if (saren_climate_advance_to_event(c, t_end, &te, &kind, &err)) break;
+ *     ... V = saren_climate_volume_at_depth(c, z) ...
+ *   }
+ *   saren_climate_destroy(c);
+ *
+ * Ownership: saren_climate_create() borrows the site (it must outlive the
+ * climate object and stay prepared; the climate never frees it) and copies the
+ * def. The climate object owns all of its CVODE/SUNDIALS state (its own
+ * SUNContext), has no globals and is not shared: distinct objects may be used
+ * from distinct threads. On any failure a function returns non-zero, fills err
+ * with one line, and leaves the object at the last consistent time. */
+#ifndef SAREN_CLIMATE_H
+#define SAREN_CLIMATE_H
+
+#include "saren/common.h"
+#include "saren/site.h"
+
+typedef enum saren_climate_forcing {
+  SAREN_FORCING_DIURNAL = 0, /* insolation and vapour at every instant */
+  SAREN_FORCING_SOL_MEAN = 1 /* sol-averaged insolation (no diurnal cycle) */
+} saren_climate_forcing;
+
+typedef enum saren_climate_solver {
+  SAREN_SOLVER_BAND = 0, /* SUNBandMatrix + SUNLinSol_Band (default) */
+  SAREN_SOLVER_DENSE = 1 /* SUNDenseMatrix + SUNLinSol_Dense (comparison) */
+} saren_climate_solver;
+
+/* Phase of the bridges of one layer (stored as a byte in NetCDF output). */
+typedef enum saren_bridge_phase {
+  SAREN_PHASE_ABSENT = 0, /* no liquid: dry salt / no meniscus (residual water evaporates) */
+  SAREN_PHASE_LIQUID = 1, /* brine (salt mode) or capillary water: exchanges with pore vapour */
+  SAREN_PHASE_FROZEN = 2  /* below the eutectic (or freezing) point: volume kept, no exchange */
+} saren_bridge_phase;
+
+/* Events of saren_climate_advance_to_event. */
+typedef enum saren_climate_event {
+  SAREN_EVENT_NONE = 0,          /* t_max reached */
+  SAREN_EVENT_WETTING = 1,       /* ABSENT -> LIQUID (deliquescence / capillary condensation) */
+  SAREN_EVENT_DRYING = 2,        /* LIQUID -> ABSENT (efflorescence / meniscus loss) */
+  SAREN_EVENT_FREEZE = 3,        /* LIQUID -> FROZEN */
+  SAREN_EVENT_MELT = 4,          /* FROZEN -> LIQUID */
+  SAREN_EVENT_VOLUME_UP = 5,     /* V at the threshold depth rose through the threshold */
+  SAREN_EVENT_VOLUME_DOWN = 6    /* ... fell through it */
+} saren_climate_event;
+
+/* Numerics and the regolith properties not in the site file. SI units. */
+typedef struct saren_climate_def {
+  int layers;             /* number of layers N (>= 3; default 32) */
+  double dz_top;          /* thickness of the top layer [m] (1e-3) */
+  double depth;           /* depth of the column bottom [m] (1.0; annual skin depth ~1 m) */
+  double rtol;            /* CVODE relative tolerance (default from docs/climate-numerics.md) */
+  double atol;            /* absolute tolerance as a fraction of the scales 100 K, rho_sat,ice(210 K), w(V=1e-18 m^3) */
+  double max_step;        /* largest CVODE step [s] (0: none) */
+  long max_steps;         /* CVODE steps allowed between two outputs/events */
+  int forcing;            /* saren_climate_forcing */
+  int solver;             /* saren_climate_solver */
+  int flat_column;        /* 1: a flat column beside the slope gives the terrain IR (design §2); 0: T_flat = T_slope */
+  double t_start;         /* model time of the initial state [s] (0: Ls = 0, midnight) */
+  double t_init;          /* initial temperature [K]; NaN: annual-mean radiative equilibrium */
+  double v_init;          /* initial bridge volume [m^3] in every layer (0) */
+  double coordination;    /* mean contacts per grain Z (6: random packing at porosity ~0.4) */
+  double diffusivity;     /* H2O-CO2 binary diffusion coefficient at diff_t_ref, diff_p_ref [m^2 s^-1] (1.3e-3) */
+  double diff_t_ref;      /* [K] (200) */
+  double diff_p_ref;      /* [Pa] (600) */
+  double diff_t_exp;      /* D ∝ T^exp / p (1.81) */
+  double exchange_factor; /* multiplies the diffusion-limited exchange rate k_ex (1) */
+  double a_min;           /* smallest exchange radius of a bridge [m] (0.5e-6: roughness scale, design §1) */
+  double capillary_freeze;/* capillary mode: freezing temperature [K] (273.15) */
+  double surface_tension; /* of water [N m^-1] for the Kelvin radius (0.076 near 250 K) */
+  double geothermal_flux; /* upward heat flux at the bottom [W m^-2] (0: zero flux) */
+} saren_climate_def;
+
+/* Counters of the integration so far (summed over CVODE re-initialisations). */
+typedef struct saren_climate_stats {
+  long steps;             /* CVODE internal steps */
+  long rhs_evals;         /* RHS evaluations by the integrator */
+  long rhs_evals_jac;     /* RHS evaluations for the difference-quotient Jacobian */
+  long jac_evals;         /* Jacobian evaluations */
+  long lin_setups;        /* linear solver setups */
+  long err_test_fails;    /* local error-test failures */
+  long nonlin_iters;      /* nonlinear (Newton) iterations */
+  long nonlin_fails;      /* nonlinear convergence failures */
+  long root_evals;        /* root-function evaluations */
+  long root_events;       /* roots returned (phase switches + threshold crossings) */
+  long phase_switches;    /* layer phase changes applied */
+  long reinits;           /* CVodeReInit calls */
+  int nvars;              /* unknowns */
+  int mu, ml;             /* Jacobian half-bandwidths */
+  double stiffness_ratio; /* fastest linear rate (vapour diffusion, exchange) / diurnal angular frequency */
+} saren_climate_stats;
+
+typedef struct saren_climate saren_climate;
+
+/* Defaults (documented in the struct; rtol/atol from docs/climate-numerics.md). */
+saren_climate_def saren_default_climate_def(void);
+
+/* Create the column for a prepared site (borrowed) and a def (copied); the
+ * initial state is set at def->t_start. NULL on error (err filled). */
+saren_climate *saren_climate_create(const saren_site *site, const saren_climate_def *def, saren_error *err);
+
+/* Integrate to t_target (>= current time), handling every phase switch on the
+ * way. Volume-threshold events are passed over. */
+saren_status saren_climate_advance(saren_climate *c, double t_target, saren_error *err);
+
+/* Integrate until the next event (phase switch in any layer, or the volume
+ * threshold crossed) or t_max. *t_event: time reached; *event_kind: a
+ * saren_climate_event (SAREN_EVENT_NONE when t_max was reached). */
+saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, double *t_event, int *event_kind,
+                                            saren_error *err);
+
+/* Layer and depth [m] of the event last returned (-1 / NaN if none). */
+int saren_climate_event_layer(const saren_climate *c);
+
+/* Ask for an event when V at depth z [m] crosses v_threshold [m^3] (one
+ * threshold at a time; v_threshold < 0 removes it). */
+saren_status saren_climate_set_volume_threshold(saren_climate *c, double depth, double v_threshold, saren_error *err);
+
+/* State queries at the current time. Depths z [m] positive down; values are
+ * interpolated linearly between layer centres (constant above the first and
+ * below the last centre). */
+double saren_climate_time(const saren_climate *c);               /* model time [s] */
+double saren_climate_ls(const saren_climate *c);                 /* Ls [deg] */
+double saren_climate_volume_at_depth(const saren_climate *c, double z);      /* bridge volume [m^3] */
+double saren_climate_rh_at_depth(const saren_climate *c, double z);          /* pore RH w.r.t. ice [fraction] */
+double saren_climate_temperature_at_depth(const saren_climate *c, double z); /* [K] */
+int saren_climate_phase_at_depth(const saren_climate *c, double z);          /* saren_bridge_phase of the layer holding z */
+double saren_climate_surface_temperature(const saren_climate *c);            /* slope skin temperature [K] */
+
+/* Layer access (j = 0 at the top): count, centre depth [m], thickness [m]. */
+int saren_climate_layers(const saren_climate *c);
+double saren_climate_layer_depth(const saren_climate *c, int j);
+double saren_climate_layer_thickness(const saren_climate *c, int j);
+/* Per-layer arrays (length N) at the current time; any pointer may be NULL. */
+void saren_climate_profiles(const saren_climate *c, double *T, double *rh_ice, double *volume, signed char *phase);
+/* Total water in the column (pore vapour + bridges) [kg m^-2]. */
+double saren_climate_total_water(const saren_climate *c);
+
+/* Solver counters. */
+saren_climate_stats saren_climate_get_stats(const saren_climate *c);
+
+/* Free everything the object owns (NULL is fine). */
+void saren_climate_destroy(saren_climate *c);
+
+/* Names for messages and NetCDF flag_meanings. */
+const char *saren_bridge_phase_name(int phase);
+const char *saren_climate_event_name(int kind);
+
+#endif

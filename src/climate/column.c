@@ -1,0 +1,493 @@
+/* column.c — the column: grid, right-hand side, root functions, bridge phases,
+ * state queries.
+ *
+ * Unknowns per layer j (interleaved, so that the Jacobian is banded):
+ *   y[nv j + 0] = T_j    regolith temperature [K]
+ *   y[nv j + 1] = rho_j  pore water-vapour density [kg m^-3 of pore gas]
+ *   y[nv j + 2] = w_j    bridge water [kg m^-3 of bulk regolith]
+ *   y[nv j + 3] = Tf_j   temperature of the flat surroundings' column [K] (if flat_column)
+ *
+ * Equations (finite volumes, layer thickness dz_j, centre spacing h_j):
+ *   ρc dz_j dT_j/dt   = F_{j-1/2} − F_{j+1/2} + L_v E_j dz_j,   F = −k ∂T/∂z (down positive)
+ *   φ dz_j dρ_j/dt    = J_{j-1/2} − J_{j+1/2} − E_j dz_j,        J = −D_eff ∂ρ/∂z, D_eff = φ D(T,p)/τ_p
+ *   dw_j/dt           = E_j = k_ex,j (ρ_j − ρ_eq,j)  (LIQUID); 0 (FROZEN);
+ *                       k_ex,j min(0, ρ_j − ρ_eq,j) w_j/(w_j + w_eps)  (ABSENT: residual water dries;
+ *                       min rounded over 1e-3 ρ_eq)
+ *   k_ex              = f_ex n_c 4π D(T,p) a,   a = (3V/(4π) + a_min³)^{1/3}
+ *                       (diffusion-limited, quasi-steady evaporation of a sphere of radius a into the
+ *                       pore gas, Maxwell 1877 / Fuchs 1959; one per contact)
+ *   ρ_eq (salt, LIQUID)  = a_w ρ_sat,liq(T), a_w = n_w/(n_w + i n_s), n_w = ρ_w V / M_w
+ *   ρ_eq (salt, ABSENT)  = DRH(T) ρ_sat,liq(T)   (saturated solution in contact with the crystal)
+ *   ρ_eq (capillary, LIQUID) = ρ_sat,liq(T) exp(−γ v_m/(R T r(V)))   (Kelvin, r = √(V/(2πR)))
+ *   ρ_eq (capillary, ABSENT) = ρ_sat,liq(T)      (flat water: no meniscus holds it)
+ * Top: skin temperature T_s from (1−A)S↓ + εL↓ + terrain IR − εσT_s⁴ = c_top (T_s − T_0), c_top = 2k/dz_0
+ * (solved by Newton in every RHS call, so that the Jacobian stays banded);
+ * ρ(0) = min(ρ_atm, ρ_sat,ice(T_s)) at distance dz_0/2 (min rounded: (ρ_atm⁻⁸ + ρ_sat⁻⁸)^(−1/8)). Bottom: zero vapour flux, heat flux G.
+ *
+ * Roots (2 per layer, + 1 for the volume threshold):
+ *   g_2j   humidity: RH_l − DRH(T) (ABSENT, salt) | RH_l − ERH (LIQUID, salt) | RH_l − RH_cap (capillary)
+ *          | 1 (FROZEN);  RH_l = ρ / ρ_sat,liq(T)
+ *   g_2j+1 temperature: T − T_e (T_e the eutectic, or the capillary freezing point)
+ *   g_2N   V(z_th) − V_th */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "climate_impl.h"
+#include "saren/orbit.h"
+
+/* ---------------- grid ---------------- */
+
+saren_status col_setup_grid(saren_climate *c, saren_error *err) {
+  int N = c->N;
+  double dz0 = c->def.dz_top, Z = c->def.depth;
+  if (N < 3) return saren_fail(err, SAREN_EINVAL, "climate: layers = %d: need at least 3", N);
+  if (!(dz0 > 0) || !(Z > 0)) return saren_fail(err, SAREN_EINVAL, "climate: dz_top and depth must be > 0");
+  if (dz0 * N > Z * (1 + 1e-12))
+    return saren_fail(err, SAREN_EINVAL, "climate: %d layers of %g m exceed the depth %g m", N, dz0, Z);
+  /* growth factor q: dz0 (q^N − 1)/(q − 1) = Z, by bisection on (1, 3] */
+  double lo = 1.0, hi = 3.0, q = 1.0;
+  if (dz0 * N < Z * (1 - 1e-12)) {
+    for (int it = 0; it < 200; it++) {
+      q = 0.5 * (lo + hi);
+      double s = dz0 * (pow(q, N) - 1) / (q - 1);
+      if (s > Z) hi = q; else lo = q;
+    }
+  }
+  double top = 0;
+  for (int j = 0; j < N; j++) {
+    c->dz[j] = dz0 * pow(q, j);
+    c->zc[j] = top + 0.5 * c->dz[j];
+    top += c->dz[j];
+  }
+  /* exact bottom at Z */
+  double s = Z / top;
+  top = 0;
+  for (int j = 0; j < N; j++) {
+    c->dz[j] *= s;
+    c->zc[j] = top + 0.5 * c->dz[j];
+    top += c->dz[j];
+  }
+  for (int j = 0; j + 1 < N; j++) c->h[j] = c->zc[j + 1] - c->zc[j];
+  return SAREN_OK;
+}
+
+/* ---------------- laws on the state ---------------- */
+
+static double drh_of_T(const col_params *p, double T) {
+  double t1 = p->drh_t1, t2 = p->drh_t2, d1 = p->drh1, d2 = p->drh2;
+  if (t1 > t2) { double x = t1; t1 = t2; t2 = x; x = d1; d1 = d2; d2 = x; }
+  if (T <= t1 || t2 == t1) return d1;
+  if (T >= t2) return d2;
+  return d1 + (d2 - d1) * (T - t1) / (t2 - t1);
+}
+
+static double freeze_T(const saren_climate *c) {
+  return c->p.mode == SAREN_BRIDGE_SALT ? c->p.t_e : c->def.capillary_freeze;
+}
+
+static inline double rho_sat_liq(double T) { return saren_vapour_density(saren_psat_liquid(T), T); }
+static inline double rho_sat_ice(double T) { return saren_vapour_density(saren_psat_ice(T), T); }
+
+/* equilibrium vapour density over the bridges of a layer in phase ph */
+static double rho_eq_of(const saren_climate *c, int ph, double T, double w, double rsl) {
+  double V = w > 0 ? w / c->w_per_v : 0.0;
+  if (c->p.mode == SAREN_BRIDGE_SALT) {
+    if (ph == SAREN_PHASE_LIQUID) {
+      double n_w = SAREN_RHO_WATER * V / SAREN_M_WATER;
+      return saren_water_activity(n_w, c->p.ions, c->p.n_s) * rsl;
+    }
+    return drh_of_T(&c->p, T) * rsl;
+  }
+  if (ph == SAREN_PHASE_LIQUID) return saren_kelvin_factor(V, c->R_grain, T, c->def.surface_tension) * rsl;
+  return rsl;
+}
+
+static double kex_of(const saren_climate *c, double T, double w, double p) {
+  double V = w > 0 ? w / c->w_per_v : 0.0;
+  double a3 = 3.0 * V / (4.0 * M_PI) + c->def.a_min * c->def.a_min * c->def.a_min;
+  double D = saren_vapour_diffusivity(&c->def, T, p);
+  return c->def.exchange_factor * c->n_c * 4.0 * M_PI * D * cbrt(a3);
+}
+
+/* exponent of the rounded saturation cap of the top vapour boundary (x^8 below) */
+#define CAP_EXPONENT 8.0
+/* relative width of the rounded min() in the ABSENT-phase drying law */
+#define ABSENT_ROUNDING 1e-3
+
+/* exchange E_j [kg m^-3 s^-1] */
+static double exchange(const saren_climate *c, int ph, double T, double rho, double w, double p) {
+  if (ph == SAREN_PHASE_FROZEN) return 0.0;
+  double rsl = rho_sat_liq(T);
+  double req = rho_eq_of(c, ph, T, w, rsl);
+  double k = kex_of(c, T, w, p);
+  if (ph == SAREN_PHASE_LIQUID) return k * (rho - req);
+  /* ABSENT: only drying, E = k min(d, 0) w/(w + w_eps); the kink of min at
+   * d = 0 (reached below the eutectic, where humid air cannot deliquesce the
+   * crystal) is rounded over |d| < ABSENT_ROUNDING rho_eq, so that the
+   * Jacobian stays bounded and the residual water always relaxes. */
+  if (w <= 0) return 0.0;
+  double d = rho - req, delta = ABSENT_ROUNDING * req;
+  double dmin = 0.5 * (d - sqrt(d * d + delta * delta));
+  return k * dmin * w / (w + c->w_eps);
+}
+
+double col_rho_eq(const saren_climate *c, int j, const double *y) {
+  const double *l = y + c->nv * j;
+  return rho_eq_of(c, c->phase[j], l[IT], l[IW], rho_sat_liq(l[IT]));
+}
+
+double col_kex(const saren_climate *c, int j, const double *y, double p) {
+  const double *l = y + c->nv * j;
+  return kex_of(c, l[IT], l[IW], p);
+}
+
+/* Skin temperature from q_abs = e_coef T⁴ + c_top (T − T0): Newton from the
+ * right (f convex increasing), converged to machine precision. */
+static double solve_skin(double q_abs, double e_coef, double c_top, double T0) {
+  double T = T0;
+  double Trad = q_abs > 0 ? pow(q_abs / e_coef, 0.25) : 0.0;
+  if (Trad > T) T = Trad;
+  for (int it = 0; it < 60; it++) {
+    double T3 = T * T * T;
+    double f = e_coef * T3 * T + c_top * (T - T0) - q_abs;
+    double df = 4 * e_coef * T3 + c_top;
+    double dT = f / df;
+    T -= dT;
+    if (fabs(dT) < 1e-11 * T) break;
+  }
+  return T;
+}
+
+typedef struct top_state {
+  double Ts, Tfs, F0, Ff0, rho_top, p;
+} top_state;
+
+static void top_boundary(saren_climate *c, double t, const double *y, top_state *ts) {
+  col_forcing_value fv;
+  memset(&fv, 0, sizeof fv);
+  c->force(c->fctx, t, &fv);
+  const col_params *p = &c->p;
+  double T0 = y[IT];
+  double eps = p->emissivity, es = eps * SAREN_SIGMA_SB;
+  ts->p = fv.pressure;
+  ts->Ff0 = 0;
+  ts->Tfs = 0;
+  switch (p->heat_mode) {
+  case COL_HEAT_BALANCE:
+    if (p->flat_column) {
+      double Tf0 = y[IF];
+      ts->Tfs = solve_skin(fv.flat_sw_abs + fv.flat_lw_abs, es, c->c_top, Tf0);
+      ts->Ff0 = c->c_top * (ts->Tfs - Tf0);
+      double tfs2 = ts->Tfs * ts->Tfs;
+      double q = fv.sw_abs + fv.lw_abs + eps * p->terrain_view * es * tfs2 * tfs2;
+      ts->Ts = solve_skin(q, es, c->c_top, T0);
+    } else {
+      /* flat surroundings at the slope's own skin temperature */
+      ts->Ts = solve_skin(fv.sw_abs + fv.lw_abs, es * (1.0 - eps * p->terrain_view), c->c_top, T0);
+    }
+    ts->F0 = c->c_top * (ts->Ts - T0);
+    break;
+  case COL_HEAT_SURFACE_T:
+    ts->Ts = fv.t_surf;
+    ts->F0 = c->c_top * (ts->Ts - T0);
+    break;
+  case COL_HEAT_FLUX:
+    ts->F0 = fv.flux;
+    ts->Ts = T0 + fv.flux / c->c_top;
+    break;
+  default:
+    ts->Ts = T0;
+    ts->F0 = 0;
+  }
+  double ra = fv.rho_atm, rs = rho_sat_ice(ts->Ts);
+  /* cap at ice saturation: a rounded min, (ra^-n + rs^-n)^(-1/n) with n = CAP_EXPONENT
+   * (within 2^(-1/n) = 8 % of min(ra, rs) where they cross, exact far from it);
+   * the sharp min costs ~30 extra steps per sol at each crossing */
+  if (ra <= 0) ts->rho_top = 0;
+  else {
+    double x = ra / rs, x4 = x * x * x * x;
+    ts->rho_top = ra / pow(1.0 + x4 * x4, 1.0 / CAP_EXPONENT);
+  }
+}
+
+double col_surface_temperature(saren_climate *c, double t, const double *y) {
+  top_state ts;
+  top_boundary(c, t, y, &ts);
+  return ts.Ts;
+}
+
+/* ---------------- right-hand side ---------------- */
+
+void col_rhs(saren_climate *c, double t, const double *y, double *ydot) {
+  const int N = c->N, nv = c->nv;
+  const col_params *p = &c->p;
+  top_state ts;
+  top_boundary(c, t, y, &ts);
+  const double k = p->conductivity, rc = p->heat_capacity, phi = p->porosity;
+  const double dfac = phi / p->tortuosity;
+  const int heat = p->heat_mode != COL_HEAT_OFF;
+  const int flat = nv > 3;
+
+  /* fluxes at the top face of layer j: Fin (heat), Jin (vapour), Ffin (flat heat) */
+  double Fin = ts.F0, Ffin = ts.Ff0, Jin;
+  if (p->vapour_top == COL_VAPOUR_CLOSED) {
+    Jin = 0;
+  } else {
+    double T0 = y[IT];
+    double Dt = dfac * saren_vapour_diffusivity(&c->def, 0.5 * (T0 + ts.Ts), ts.p);
+    Jin = Dt * (ts.rho_top - y[IR]) / (0.5 * c->dz[0]);
+  }
+  for (int j = 0; j < N; j++) {
+    const double *l = y + nv * j;
+    double *d = ydot + nv * j;
+    double Fout, Jout, Ffout = 0;
+    if (j + 1 < N) {
+      const double *u = l + nv;
+      Fout = k * (l[IT] - u[IT]) / c->h[j];
+      double Dm = dfac * saren_vapour_diffusivity(&c->def, 0.5 * (l[IT] + u[IT]), ts.p);
+      Jout = Dm * (l[IR] - u[IR]) / c->h[j];
+      if (flat) Ffout = k * (l[IF] - u[IF]) / c->h[j];
+    } else {
+      Fout = -c->def.geothermal_flux;
+      Jout = 0;
+      if (flat) Ffout = -c->def.geothermal_flux;
+    }
+    double E = exchange(c, c->phase[j], l[IT], l[IR], l[IW], ts.p);
+    double dzj = c->dz[j];
+    d[IT] = heat ? (Fin - Fout + (p->latent_heat ? SAREN_LATENT_VAP * E * dzj : 0.0)) / (rc * dzj) : 0.0;
+    d[IR] = (Jin - Jout - E * dzj) / (phi * dzj);
+    d[IW] = E;
+    if (flat) d[IF] = heat ? (Ffin - Ffout) / (rc * dzj) : 0.0;
+    Fin = Fout;
+    Jin = Jout;
+    Ffin = Ffout;
+  }
+}
+
+/* ---------------- roots and phases ---------------- */
+
+static double volume_interp(const saren_climate *c, const double *y, double z) {
+  int N = c->N, nv = c->nv;
+  if (z <= c->zc[0]) return y[IW] / c->w_per_v;
+  if (z >= c->zc[N - 1]) return y[nv * (N - 1) + IW] / c->w_per_v;
+  int j = 0;
+  while (j + 1 < N && c->zc[j + 1] < z) j++;
+  double f = (z - c->zc[j]) / c->h[j];
+  return ((1 - f) * y[nv * j + IW] + f * y[nv * (j + 1) + IW]) / c->w_per_v;
+}
+
+static void thresholds(const saren_climate *c, int ph, double T, double *wet, double *dry) {
+  if (c->p.mode == SAREN_BRIDGE_SALT) {
+    *wet = drh_of_T(&c->p, T);
+    *dry = c->p.erh;
+  } else {
+    *wet = c->p.capillary_rh;
+    *dry = c->p.capillary_rh;
+  }
+  (void)ph;
+}
+
+void col_roots(saren_climate *c, double t, const double *y, double *g) {
+  (void)t;
+  const int N = c->N, nv = c->nv;
+  const double Te = freeze_T(c);
+  for (int j = 0; j < N; j++) {
+    const double *l = y + nv * j;
+    int ph = c->phase[j];
+    double T = l[IT];
+    double rhl = l[IR] / rho_sat_liq(T);
+    double wet, dry;
+    thresholds(c, ph, T, &wet, &dry);
+    if (ph == SAREN_PHASE_ABSENT) g[2 * j] = rhl - wet;
+    else if (ph == SAREN_PHASE_LIQUID) g[2 * j] = rhl - dry;
+    else g[2 * j] = 1.0;
+    g[2 * j + 1] = T - Te;
+  }
+  if (c->nroots > 2 * N) g[2 * N] = c->th_on ? volume_interp(c, y, c->th_depth) - c->th_v : 1.0;
+}
+
+int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir, int *kind, int *layer) {
+  const int N = c->N, nv = c->nv;
+  const double Te = freeze_T(c);
+  int changed = 0;
+  *kind = SAREN_EVENT_NONE;
+  *layer = -1;
+  for (int j = 0; j < N; j++) {
+    const double *l = y + nv * j;
+    double T = l[IT];
+    double rhl = l[IR] / rho_sat_liq(T);
+    int dH = dir ? dir[2 * j] : 0, dT = dir ? dir[2 * j + 1] : 0;
+    int ph0 = c->phase[j], ph = ph0, ev = SAREN_EVENT_NONE;
+    /* temperature first */
+    if (ph == SAREN_PHASE_LIQUID && (dT < 0 || (dT == 0 && T < Te))) { ph = SAREN_PHASE_FROZEN; ev = SAREN_EVENT_FREEZE; }
+    else if (ph == SAREN_PHASE_FROZEN && (dT > 0 || (dT == 0 && T > Te))) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_MELT; }
+    double wet, dry;
+    thresholds(c, ph, T, &wet, &dry);
+    if (ph == SAREN_PHASE_ABSENT && T >= Te && (dH > 0 || rhl >= wet)) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }
+    else if (ph == SAREN_PHASE_LIQUID && (dH < 0 || (dH == 0 && rhl < dry))) {
+      /* a layer that just melted into air below ERH dries at once */
+      ph = SAREN_PHASE_ABSENT;
+      ev = SAREN_EVENT_DRYING;
+    }
+    if (ph != ph0) {
+      c->phase[j] = (signed char)ph;
+      if (!changed) { *kind = ev; *layer = j; }
+      changed++;
+    }
+  }
+  return changed;
+}
+
+void col_initial_phases(saren_climate *c) {
+  const double Te = freeze_T(c);
+  for (int j = 0; j < c->N; j++) {
+    const double *l = c->y + c->nv * j;
+    double T = l[IT], rhl = l[IR] / rho_sat_liq(T);
+    double wet, dry;
+    thresholds(c, 0, T, &wet, &dry);
+    if (l[IW] > 0 && T < Te) c->phase[j] = SAREN_PHASE_FROZEN;
+    else if (T >= Te && (rhl >= wet || (l[IW] > 0 && rhl >= dry))) c->phase[j] = SAREN_PHASE_LIQUID;
+    else c->phase[j] = SAREN_PHASE_ABSENT;
+  }
+}
+
+/* fastest linear rate of the column over the diurnal angular frequency */
+double col_stiffness_ratio(saren_climate *c) {
+  col_forcing_value fv;
+  memset(&fv, 0, sizeof fv);
+  c->force(c->fctx, c->t, &fv);
+  double fast = 0;
+  double dfac = c->p.porosity / c->p.tortuosity;
+  for (int j = 0; j < c->N; j++) {
+    const double *l = c->y + c->nv * j;
+    double D = dfac * saren_vapour_diffusivity(&c->def, l[IT], fv.pressure);
+    double rd = 4.0 * D / (c->p.porosity * c->dz[j] * c->dz[j]);
+    double rk = kex_of(c, l[IT], l[IW], fv.pressure) / c->p.porosity;
+    double kt = 4.0 * c->p.conductivity / (c->p.heat_capacity * c->dz[j] * c->dz[j]);
+    if (rd > fast) fast = rd;
+    if (rk > fast) fast = rk;
+    if (kt > fast) fast = kt;
+  }
+  return fast / (2.0 * M_PI / SAREN_MARS_SOL_S);
+}
+
+/* ---------------- queries ---------------- */
+
+double saren_climate_time(const saren_climate *c) { return c->t; }
+double saren_climate_ls(const saren_climate *c) { return saren_orbit_ls(c->t); }
+int saren_climate_layers(const saren_climate *c) { return c->N; }
+double saren_climate_layer_depth(const saren_climate *c, int j) { return (j >= 0 && j < c->N) ? c->zc[j] : NAN; }
+double saren_climate_layer_thickness(const saren_climate *c, int j) { return (j >= 0 && j < c->N) ? c->dz[j] : NAN; }
+int saren_climate_event_layer(const saren_climate *c) { return c->last_event_layer; }
+int saren_climate_nv(const saren_climate *c) { return c->nv; }
+const double *saren_climate_state(const saren_climate *c) { return c->y; }
+double saren_climate_contacts(const saren_climate *c) { return c->n_c; }
+double saren_climate_rho_eq(const saren_climate *c, int j) { return col_rho_eq(c, j, c->y); }
+
+double saren_climate_kex(const saren_climate *c, int j) {
+  col_forcing_value fv;
+  memset(&fv, 0, sizeof fv);
+  c->force(c->fctx, c->t, &fv);
+  return col_kex(c, j, c->y, fv.pressure);
+}
+
+static double layer_rh(const saren_climate *c, int j) {
+  const double *l = c->y + c->nv * j;
+  return l[IR] / rho_sat_ice(l[IT]);
+}
+
+static double interp_field(const saren_climate *c, double z, int what) {
+  int N = c->N, nv = c->nv;
+  int j0, j1;
+  double f;
+  if (!(z > c->zc[0])) { j0 = j1 = 0; f = 0; }
+  else if (z >= c->zc[N - 1]) { j0 = j1 = N - 1; f = 0; }
+  else {
+    j0 = 0;
+    while (j0 + 1 < N && c->zc[j0 + 1] < z) j0++;
+    j1 = j0 + 1;
+    f = (z - c->zc[j0]) / c->h[j0];
+  }
+  double a, b;
+  switch (what) {
+  case 0: a = c->y[nv * j0 + IT]; b = c->y[nv * j1 + IT]; break;
+  case 1: a = layer_rh(c, j0); b = layer_rh(c, j1); break;
+  default: a = c->y[nv * j0 + IW] / c->w_per_v; b = c->y[nv * j1 + IW] / c->w_per_v; break;
+  }
+  return (1 - f) * a + f * b;
+}
+
+double saren_climate_temperature_at_depth(const saren_climate *c, double z) { return interp_field(c, z, 0); }
+double saren_climate_rh_at_depth(const saren_climate *c, double z) { return interp_field(c, z, 1); }
+double saren_climate_volume_at_depth(const saren_climate *c, double z) {
+  double v = interp_field(c, z, 2);
+  return v > 0 ? v : 0.0;
+}
+
+int saren_climate_phase_at_depth(const saren_climate *c, double z) {
+  double top = 0;
+  for (int j = 0; j < c->N; j++) {
+    top += c->dz[j];
+    if (z < top) return c->phase[j];
+  }
+  return c->phase[c->N - 1];
+}
+
+double saren_climate_surface_temperature(const saren_climate *c) {
+  return col_surface_temperature((saren_climate *)c, c->t, c->y);
+}
+
+void saren_climate_profiles(const saren_climate *c, double *T, double *rh, double *V, signed char *ph) {
+  for (int j = 0; j < c->N; j++) {
+    const double *l = c->y + c->nv * j;
+    if (T) T[j] = l[IT];
+    if (rh) rh[j] = layer_rh(c, j);
+    if (V) V[j] = l[IW] > 0 ? l[IW] / c->w_per_v : 0.0;
+    if (ph) ph[j] = c->phase[j];
+  }
+}
+
+double saren_climate_total_water(const saren_climate *c) {
+  double s = 0;
+  for (int j = 0; j < c->N; j++) {
+    const double *l = c->y + c->nv * j;
+    s += (c->p.porosity * l[IR] + l[IW]) * c->dz[j];
+  }
+  return s;
+}
+
+int saren_climate_rhs(saren_climate *c, double t, const double *y, double *ydot) {
+  col_rhs(c, t, y, ydot);
+  return 0;
+}
+int saren_climate_nroots(const saren_climate *c) { return c->nroots; }
+void saren_climate_roots(saren_climate *c, double t, const double *y, double *g) { col_roots(c, t, y, g); }
+
+void saren_climate_put_state(saren_climate *c, double t, const double *y) {
+  memcpy(c->y, y, sizeof(double) * (size_t)c->n);
+  c->t = t;
+  c->need_reinit = 1;
+}
+
+const char *saren_bridge_phase_name(int phase) {
+  switch (phase) {
+  case SAREN_PHASE_ABSENT: return "absent";
+  case SAREN_PHASE_LIQUID: return "liquid";
+  case SAREN_PHASE_FROZEN: return "frozen";
+  default: return "unknown";
+  }
+}
+
+const char *saren_climate_event_name(int kind) {
+  switch (kind) {
+  case SAREN_EVENT_NONE: return "none";
+  case SAREN_EVENT_WETTING: return "wetting";
+  case SAREN_EVENT_DRYING: return "drying";
+  case SAREN_EVENT_FREEZE: return "freeze";
+  case SAREN_EVENT_MELT: return "melt";
+  case SAREN_EVENT_VOLUME_UP: return "volume-up";
+  case SAREN_EVENT_VOLUME_DOWN: return "volume-down";
+  default: return "unknown";
+  }
+}

@@ -1,0 +1,377 @@
+/* cvode.c — the integrator behind saren/climate.h: SUNDIALS CVODE (6.4), BDF,
+ * Newton with a banded (or dense) direct linear solver and CVODE's
+ * difference-quotient Jacobian.
+ *
+ * Jacobian structure: unknown nv·j + a depends on the unknowns of layers
+ * j−1, j, j+1 only (diffusion and conduction couple neighbours; exchange,
+ * skin temperature and the flat column couple unknowns of one layer), so the
+ * half-bandwidths are mu = ml = 2·nv − 1 (7 with the flat column, 5 without).
+ * CVODE's band DQ Jacobian needs mu + ml + 1 RHS calls per evaluation.
+ *
+ * Phase switches: root functions (column.c) with CVodeRootInit; at a root
+ * CVodeGetRootInfo gives the direction, the phases are changed and the
+ * integrator is restarted with CVodeReInit at the root (the RHS has changed
+ * there: no smoothing). Non-negativity of w: CVodeSetConstraints (1.0 on w).
+ * Every SUNDIALS call goes through CV_CHECK, which turns a negative flag into
+ * one saren_error line with the call, the flag name and CVODE's message. */
+#include <cvode/cvode.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_band.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "climate_impl.h"
+#include "saren/orbit.h"
+
+saren_climate_def saren_default_climate_def(void) {
+  saren_climate_def d;
+  memset(&d, 0, sizeof d);
+  d.layers = 32;
+  d.dz_top = 1e-3;
+  d.depth = 1.0;
+  d.rtol = 1e-5;   /* docs/climate-numerics.md: < 1% in V at 1 cm, < 0.1° in drying Ls */
+  d.atol = 1e-6;
+  d.max_step = SAREN_MARS_SOL_S / 24.0;
+  d.max_steps = 500000;
+  d.forcing = SAREN_FORCING_DIURNAL;
+  d.solver = SAREN_SOLVER_BAND;
+  d.flat_column = 1;
+  d.t_start = 0.0;
+  d.t_init = NAN;
+  d.v_init = 0.0;
+  d.coordination = 6.0;     /* random packings of spheres at porosity ~0.4 (German 2014, Powder Technol. 253:368) */
+  d.diffusivity = 1.3e-3;   /* 13 cm^2/s at 200 K, 600 Pa (parameters.md, D) */
+  d.diff_t_ref = 200.0;
+  d.diff_p_ref = 600.0;
+  d.diff_t_exp = 1.81;      /* parameters.md */
+  d.exchange_factor = 1.0;
+  d.a_min = 0.5e-6;         /* roughness scale, design §1 (0.5 µm cap) */
+  d.capillary_freeze = SAREN_T_MELT;
+  d.surface_tension = 0.076; /* water near 250 K (supercooled; Hruby et al. 2014 J. Phys. Chem. Lett. 5:425) */
+  d.geothermal_flux = 0.0;
+  return d;
+}
+
+/* ---------------- error plumbing ---------------- */
+
+static void cv_errhandler(int code, const char *module, const char *function, char *msg, void *user) {
+  saren_climate *c = user;
+  (void)code;
+  snprintf(c->cv_msg, sizeof c->cv_msg, "%s/%s: %s", module ? module : "", function ? function : "", msg ? msg : "");
+}
+
+static saren_status cv_fail(saren_climate *c, saren_error *err, const char *call, int flag, int linear) {
+  char *name = linear ? CVodeGetLinReturnFlagName(flag) : CVodeGetReturnFlagName(flag);
+  /* for step failures, name the unknown with the largest weighted local error */
+  char where[96] = "";
+  if (!linear && (flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE) && c->cv) {
+    N_Vector ele = N_VClone(c->yv), ewt = N_VClone(c->yv);
+    if (ele && ewt && CVodeGetEstLocalErrors(c->cv, ele) == CV_SUCCESS && CVodeGetErrWeights(c->cv, ewt) == CV_SUCCESS) {
+      double *e = N_VGetArrayPointer(ele), *w = N_VGetArrayPointer(ewt), best = -1;
+      int ib = 0;
+      for (int i = 0; i < c->n; i++)
+        if (fabs(e[i] * w[i]) > best) { best = fabs(e[i] * w[i]); ib = i; }
+      static const char *var[] = {"T", "rho", "w", "T_flat"};
+      snprintf(where, sizeof where, " [largest local error: %s in layer %d at %.4g m]", var[ib % c->nv], ib / c->nv,
+               c->zc[ib / c->nv]);
+    }
+    if (ele) N_VDestroy(ele);
+    if (ewt) N_VDestroy(ewt);
+  }
+  saren_status s = saren_fail(err, SAREN_ESOLVER, "climate: %s failed at t = %.6g s (Ls %.2f deg): %s%s%s%s", call, c->t,
+                              saren_orbit_ls(c->t), name ? name : "?", c->cv_msg[0] ? ": " : "", c->cv_msg, where);
+  free(name);
+  return s;
+}
+
+#define CV_CHECK(call)                                               \
+  do {                                                               \
+    int f_ = (call);                                                 \
+    if (f_ < 0) return cv_fail(c, err, #call, f_, 0);                \
+  } while (0)
+#define CVLS_CHECK(call)                                             \
+  do {                                                               \
+    int f_ = (call);                                                 \
+    if (f_ < 0) return cv_fail(c, err, #call, f_, 1);                \
+  } while (0)
+
+/* ---------------- callbacks ---------------- */
+
+static int f_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
+  saren_climate *c = user;
+  col_rhs(c, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  double *d = N_VGetArrayPointer(ydot);
+  for (int i = 0; i < c->n; i++)
+    if (!isfinite(d[i])) return 1; /* recoverable: CVODE retries with a smaller step */
+  return 0;
+}
+
+static int g_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user) {
+  saren_climate *c = user;
+  col_roots(c, t, N_VGetArrayPointer(y), g);
+  return 0;
+}
+
+/* ---------------- setup ---------------- */
+
+static void accumulate(saren_climate *c) {
+  if (!c->cv) return;
+  long v;
+  if (CVodeGetNumSteps(c->cv, &v) == CV_SUCCESS) c->acc.steps += v;
+  if (CVodeGetNumRhsEvals(c->cv, &v) == CV_SUCCESS) c->acc.rhs_evals += v;
+  if (CVodeGetNumLinRhsEvals(c->cv, &v) == CV_SUCCESS) c->acc.rhs_evals_jac += v;
+  if (CVodeGetNumJacEvals(c->cv, &v) == CV_SUCCESS) c->acc.jac_evals += v;
+  if (CVodeGetNumLinSolvSetups(c->cv, &v) == CV_SUCCESS) c->acc.lin_setups += v;
+  if (CVodeGetNumErrTestFails(c->cv, &v) == CV_SUCCESS) c->acc.err_test_fails += v;
+  if (CVodeGetNumNonlinSolvIters(c->cv, &v) == CV_SUCCESS) c->acc.nonlin_iters += v;
+  if (CVodeGetNumNonlinSolvConvFails(c->cv, &v) == CV_SUCCESS) c->acc.nonlin_fails += v;
+  if (CVodeGetNumGEvals(c->cv, &v) == CV_SUCCESS) c->acc.root_evals += v;
+}
+
+saren_status cv_setup(saren_climate *c, saren_error *err) {
+  int n = c->n;
+  if (SUNContext_Create(NULL, &c->sunctx) != 0 || !c->sunctx)
+    return saren_fail(err, SAREN_ESOLVER, "climate: SUNContext_Create failed");
+  c->yv = N_VNew_Serial(n, c->sunctx);
+  c->atolv = N_VNew_Serial(n, c->sunctx);
+  c->cons = N_VNew_Serial(n, c->sunctx);
+  if (!c->yv || !c->atolv || !c->cons) return saren_fail(err, SAREN_ENOMEM, "climate: N_VNew_Serial(%d) failed", n);
+  double *y = N_VGetArrayPointer(c->yv), *a = N_VGetArrayPointer(c->atolv), *k = N_VGetArrayPointer(c->cons);
+  /* absolute tolerances: atol times the scales 100 K, rho_sat,ice(210 K), w(V = 1e-18 m^3) */
+  double sT = 100.0, sR = saren_vapour_density(saren_psat_ice(210.0), 210.0), sW = 1e-18 * c->w_per_v;
+  for (int j = 0; j < c->N; j++) {
+    for (int m = 0; m < c->nv; m++) {
+      int i = c->nv * j + m;
+      y[i] = c->y[i];
+      a[i] = c->def.atol * (m == IR ? sR : m == IW ? sW : sT);
+      k[i] = (m == IW) ? 1.0 : 0.0;
+    }
+  }
+  c->cv = CVodeCreate(CV_BDF, c->sunctx);
+  if (!c->cv) return saren_fail(err, SAREN_ESOLVER, "climate: CVodeCreate(CV_BDF) failed");
+  CV_CHECK(CVodeSetErrHandlerFn(c->cv, cv_errhandler, c));
+  CV_CHECK(CVodeInit(c->cv, f_rhs, c->t, c->yv));
+  CV_CHECK(CVodeSetUserData(c->cv, c));
+  CV_CHECK(CVodeSVtolerances(c->cv, c->def.rtol, c->atolv));
+  CV_CHECK(CVodeSetConstraints(c->cv, c->cons));
+  CV_CHECK(CVodeSetMaxNumSteps(c->cv, c->def.max_steps));
+  if (c->def.max_step > 0) CV_CHECK(CVodeSetMaxStep(c->cv, c->def.max_step));
+  CV_CHECK(CVodeRootInit(c->cv, c->nroots, g_roots));
+  CV_CHECK(CVodeSetNoInactiveRootWarn(c->cv));
+  int mu = 2 * c->nv - 1;
+  if (mu > n - 1) mu = n - 1;
+  c->acc.mu = c->acc.ml = mu;
+  if (c->def.solver == SAREN_SOLVER_DENSE) {
+    c->A = SUNDenseMatrix(n, n, c->sunctx);
+    if (!c->A) return saren_fail(err, SAREN_ENOMEM, "climate: SUNDenseMatrix(%d) failed", n);
+    c->LS = SUNLinSol_Dense(c->yv, c->A, c->sunctx);
+    c->acc.mu = c->acc.ml = n - 1;
+  } else {
+    c->A = SUNBandMatrix(n, mu, mu, c->sunctx);
+    if (!c->A) return saren_fail(err, SAREN_ENOMEM, "climate: SUNBandMatrix(%d, %d, %d) failed", n, mu, mu);
+    c->LS = SUNLinSol_Band(c->yv, c->A, c->sunctx);
+  }
+  if (!c->LS) return saren_fail(err, SAREN_ESOLVER, "climate: linear solver creation failed");
+  CVLS_CHECK(CVodeSetLinearSolver(c->cv, c->LS, c->A));
+  c->need_reinit = 0;
+  return SAREN_OK;
+}
+
+void cv_free(saren_climate *c) {
+  if (c->cv) CVodeFree(&c->cv);
+  if (c->LS) SUNLinSolFree(c->LS);
+  if (c->A) SUNMatDestroy(c->A);
+  if (c->yv) N_VDestroy(c->yv);
+  if (c->atolv) N_VDestroy(c->atolv);
+  if (c->cons) N_VDestroy(c->cons);
+  if (c->sunctx) SUNContext_Free(&c->sunctx);
+  c->LS = NULL;
+  c->A = NULL;
+  c->yv = c->atolv = c->cons = NULL;
+}
+
+/* ---------------- create / destroy ---------------- */
+
+saren_climate *saren_climate_create_custom(const col_params *p, const saren_climate_def *def, col_forcing_fn f,
+                                           void *ctx, saren_error *err) {
+  if (!p || !def || !f) { saren_fail(err, SAREN_EINVAL, "climate: NULL parameters"); return NULL; }
+  const char *bad = NULL;
+  if (!(def->rtol > 0 && def->rtol < 1)) bad = "rtol must be in (0, 1)";
+  else if (!(def->atol > 0)) bad = "atol must be > 0";
+  else if (!(p->porosity > 0 && p->porosity < 1)) bad = "porosity must be in (0, 1)";
+  else if (!(p->grain_diameter > 0)) bad = "grain_diameter must be > 0";
+  else if (!(p->tortuosity >= 1)) bad = "tortuosity must be >= 1";
+  else if (!(p->conductivity > 0 && p->heat_capacity > 0)) bad = "thermal inertia and heat capacity must be > 0";
+  else if (p->mode == SAREN_BRIDGE_SALT && !(p->n_s > 0 && p->ions > 0 && p->erh > 0 && p->erh < 1 && isfinite(p->t_e)))
+    bad = "salt mode needs amount > 0, ions > 0, 0 < erh < 1 and a eutectic temperature";
+  else if (p->mode == SAREN_BRIDGE_CAPILLARY && !(p->capillary_rh > 0 && p->capillary_rh < 1))
+    bad = "capillary mode needs 0 < capillary_rh < 1";
+  else if (!(def->v_init >= 0)) bad = "v_init must be >= 0";
+  else if (!isfinite(def->t_init) || def->t_init <= 0) bad = "initial temperature must be a positive number";
+  if (bad) { saren_fail(err, SAREN_EINVAL, "climate: %s", bad); return NULL; }
+
+  saren_climate *c = calloc(1, sizeof *c);
+  if (!c) { saren_fail(err, SAREN_ENOMEM, "climate: out of memory"); return NULL; }
+  c->p = *p;
+  c->def = *def;
+  c->force = f;
+  c->fctx = ctx;
+  c->N = def->layers;
+  c->p.flat_column = p->flat_column && p->heat_mode == COL_HEAT_BALANCE && p->terrain_view > 0;
+  c->nv = c->p.flat_column ? 4 : 3;
+  c->n = c->N * c->nv;
+  c->nroots = 2 * c->N + 1;
+  c->last_event_layer = -1;
+  int N = c->N > 0 ? c->N : 1;
+  c->zc = calloc((size_t)N, sizeof(double));
+  c->dz = calloc((size_t)N, sizeof(double));
+  c->h = calloc((size_t)N, sizeof(double));
+  c->y = calloc((size_t)c->n + 1, sizeof(double));
+  c->ytmp = calloc((size_t)c->n + 1, sizeof(double));
+  c->phase = calloc((size_t)N, 1);
+  c->rootsfound = calloc((size_t)c->nroots + 1, sizeof(int));
+  if (!c->zc || !c->dz || !c->h || !c->y || !c->ytmp || !c->phase || !c->rootsfound) {
+    saren_fail(err, SAREN_ENOMEM, "climate: out of memory");
+    saren_climate_destroy(c);
+    return NULL;
+  }
+  if (col_setup_grid(c, err) != SAREN_OK) { saren_climate_destroy(c); return NULL; }
+  c->R_grain = 0.5 * p->grain_diameter;
+  c->n_c = saren_contacts_per_volume(p->porosity, p->grain_diameter, def->coordination);
+  c->w_per_v = SAREN_RHO_WATER * c->n_c;
+  c->w_eps = 1e-21 * c->w_per_v; /* bridges below 1e-21 m^3 dry with an exponential tail */
+  c->c_top = 2.0 * p->conductivity / c->dz[0];
+  c->t = def->t_start;
+
+  /* initial state: uniform T, pore vapour at the atmosphere's (capped at ice saturation), V = v_init */
+  col_forcing_value fv;
+  memset(&fv, 0, sizeof fv);
+  f(ctx, c->t, &fv);
+  for (int j = 0; j < c->N; j++) {
+    double *l = c->y + c->nv * j;
+    l[IT] = def->t_init;
+    double rs = saren_vapour_density(saren_psat_ice(def->t_init), def->t_init);
+    l[IR] = fv.rho_atm < rs ? fv.rho_atm : rs;
+    if (!(l[IR] >= 0)) l[IR] = 0;
+    l[IW] = def->v_init * c->w_per_v;
+    if (c->nv > 3) l[IF] = def->t_init;
+  }
+  col_initial_phases(c);
+  if (cv_setup(c, err) != SAREN_OK) { saren_climate_destroy(c); return NULL; }
+  c->acc.nvars = c->n;
+  c->acc.stiffness_ratio = col_stiffness_ratio(c);
+  return c;
+}
+
+void saren_climate_destroy(saren_climate *c) {
+  if (!c) return;
+  cv_free(c);
+  if (c->fctx_free) c->fctx_free(c->fctx);
+  free(c->zc);
+  free(c->dz);
+  free(c->h);
+  free(c->y);
+  free(c->ytmp);
+  free(c->phase);
+  free(c->rootsfound);
+  free(c);
+}
+
+/* ---------------- integration ---------------- */
+
+static saren_status reinit(saren_climate *c, saren_error *err) {
+  accumulate(c);
+  /* interpolated output may undershoot the constraint w >= 0 by rounding */
+  for (int j = 0; j < c->N; j++)
+    if (c->y[c->nv * j + IW] < 0) c->y[c->nv * j + IW] = 0;
+  memcpy(N_VGetArrayPointer(c->yv), c->y, sizeof(double) * (size_t)c->n);
+  CV_CHECK(CVodeReInit(c->cv, c->t, c->yv));
+  c->acc.reinits++;
+  c->need_reinit = 0;
+  return SAREN_OK;
+}
+
+saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, double *t_event, int *event_kind,
+                                            saren_error *err) {
+  if (event_kind) *event_kind = SAREN_EVENT_NONE;
+  if (t_event) *t_event = c->t;
+  if (!(t_max >= c->t)) {
+    if (t_max < c->t) return saren_fail(err, SAREN_EINVAL, "climate: target time %.6g s is before the current time %.6g s", t_max, c->t);
+    return saren_fail(err, SAREN_EINVAL, "climate: target time is not a number");
+  }
+  for (;;) {
+    if (t_max <= c->t) return SAREN_OK;
+    if (c->need_reinit && reinit(c, err) != SAREN_OK) return err ? err->status : SAREN_ESOLVER;
+    double tret = c->t;
+    c->cv_msg[0] = '\0';
+    int flag = CVode(c->cv, t_max, c->yv, &tret, CV_NORMAL);
+    if (flag < 0) {
+      saren_status s = cv_fail(c, err, "CVode", flag, 0);
+      c->need_reinit = 1; /* state kept at the last consistent time */
+      return s;
+    }
+    memcpy(c->y, N_VGetArrayPointer(c->yv), sizeof(double) * (size_t)c->n);
+    c->t = tret;
+    if (t_event) *t_event = tret;
+    if (flag != CV_ROOT_RETURN) return SAREN_OK;
+    CV_CHECK(CVodeGetRootInfo(c->cv, c->rootsfound));
+    c->acc.root_events++;
+    int kind = SAREN_EVENT_NONE, layer = -1;
+    int changed = saren_climate_apply_roots(c, c->y, c->rootsfound, &kind, &layer);
+    if (changed) {
+      c->acc.phase_switches += changed;
+      c->need_reinit = 1;
+    }
+    int th = c->rootsfound[2 * c->N];
+    if (th && c->th_on && kind == SAREN_EVENT_NONE) {
+      kind = th > 0 ? SAREN_EVENT_VOLUME_UP : SAREN_EVENT_VOLUME_DOWN;
+      layer = -1;
+    }
+    if (kind != SAREN_EVENT_NONE) {
+      c->last_event_layer = layer;
+      if (event_kind) *event_kind = kind;
+      return SAREN_OK;
+    }
+  }
+}
+
+saren_status saren_climate_advance(saren_climate *c, double t_target, saren_error *err) {
+  while (c->t < t_target) {
+    double te;
+    int kind;
+    saren_status s = saren_climate_advance_to_event(c, t_target, &te, &kind, err);
+    if (s != SAREN_OK) return s;
+  }
+  return SAREN_OK;
+}
+
+saren_status saren_climate_set_volume_threshold(saren_climate *c, double depth, double v_threshold, saren_error *err) {
+  if (v_threshold < 0) { c->th_on = 0; c->need_reinit = 1; return SAREN_OK; }
+  if (!(depth >= 0) || !isfinite(v_threshold))
+    return saren_fail(err, SAREN_EINVAL, "climate: volume threshold needs depth >= 0 and a finite volume");
+  c->th_on = 1;
+  c->th_depth = depth;
+  c->th_v = v_threshold;
+  c->need_reinit = 1; /* root functions changed */
+  return SAREN_OK;
+}
+
+saren_status saren_climate_set_state(saren_climate *c, const double *y, const signed char *phase, saren_error *err) {
+  (void)err;
+  memcpy(c->y, y, sizeof(double) * (size_t)c->n);
+  if (phase) memcpy(c->phase, phase, (size_t)c->N);
+  else col_initial_phases(c);
+  c->need_reinit = 1;
+  return SAREN_OK;
+}
+
+saren_climate_stats saren_climate_get_stats(const saren_climate *c) {
+  saren_climate tmp = *c; /* accumulate into a copy: counters of the running CVODE segment */
+  tmp.acc = c->acc;
+  accumulate(&tmp);
+  return tmp.acc;
+}
