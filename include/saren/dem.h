@@ -37,8 +37,9 @@ typedef struct saren_world_def {
   double s_min;                /* Willett half-separation cap [m]; 0.5e-6 (paper §3.2) */
   double dt_fraction;          /* dt / t_c; 1/50 (design §1) */
   double skin;                 /* neighbour skin [m]; 0: 0.2 of the largest radius */
-  double sleep_speed;          /* grains slower than this sleep... [m s^-1]; 0: no sleeping */
+  double sleep_speed;          /* grains slower (|v| and |w| r) than this sleep... [m s^-1]; 0: off */
   double sleep_time;           /* ...for this long [s] */
+  double slow_speed;           /* statistics only: grain-steps slower than this count as resting [m s^-1] */
 } saren_world_def;
 
 saren_world_def saren_default_world_def(void);
@@ -70,6 +71,7 @@ typedef struct saren_world_stats {
   double kinetic;       /* translational + rotational kinetic energy [J] */
   long sleeping_steps;  /* grain-steps skipped by sleeping */
   long particle_steps;  /* grain-steps integrated */
+  long slow_steps;      /* integrated grain-steps slower than slow_speed (resting grains' cost) */
 } saren_world_stats;
 
 saren_world *saren_world_create(const saren_world_def *def, int capacity, saren_error *err);

@@ -25,6 +25,8 @@ typedef struct saren_repose_def {
   double cell_size;        /* generation cell / d_max; 2 (paper §3.3) */
   double rest_speed;       /* at-rest speed / sqrt(g d_mean); 0.01 */
   double rest_time;        /* at-rest hold / sqrt(d_mean / g); 5 */
+  double sleep_speed;      /* sleeping: grains slower than this / sqrt(g d_mean)...; 0 = off */
+  double sleep_time;       /* ...for this / sqrt(d_mean / g) sleep (docs/performance.md) */
   double settle_time_max;  /* limit for the fall [s]; 5 */
   double flow_time_max;    /* limit for the flow [s]; 5 */
   unsigned long seed;      /* GSL mt19937 seed */
@@ -51,6 +53,8 @@ typedef struct saren_repose_result {
   double mean_overlap_rest;/* mean overlap of contacts in the final pile [m] */
   double dt, t_c;          /* [s] */
   long steps, particle_steps, sleeping_steps, rebuilds;
+  double settle_slow_share;   /* fall phase: share of integrated grain-steps spent on resting grains */
+  double settle_sleep_share;  /* fall phase: share of grain-steps skipped by sleeping */
   int n_final;             /* grains in x, y, r below (keep_grains) */
   double *x, *y, *r;       /* caller frees with saren_repose_result_free */
 } saren_repose_result;

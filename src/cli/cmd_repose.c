@@ -194,10 +194,11 @@ int cmd_repose(const cli_args *a) {
         printf("seed %lu: FAILED: %s\n", d.seed, errs[k].msg);
       else
         printf("seed %lu: theta_r = %6.2f deg (theta(0) = %.2f, theta(10 d_max) = %.2f)%s%s%s; settle %.3f s, "
-               "flow %.3f s simulated; removed %d; max overlap %.3g m; wall %.1f s\n",
+               "flow %.3f s simulated; removed %d; max overlap %.3g m; wall %.1f s; fall: %.0f%% of grain-steps on resting grains, %.0f%% slept\n",
                d.seed, res[k].theta_r, res[k].theta_0, res[k].theta_10, res[k].flowed ? "" : " DID NOT FLOW (90 by convention)",
                res[k].at_rest ? "" : " NOT AT REST by run.flow_time_max", res[k].lost ? " GRAINS LOST" : "",
-               res[k].settle_time, res[k].flow_time, res[k].removed, res[k].max_overlap, res[k].wall_time);
+               res[k].settle_time, res[k].flow_time, res[k].removed, res[k].max_overlap, res[k].wall_time,
+               100.0 * res[k].settle_slow_share, 100.0 * res[k].settle_sleep_share);
       fflush(stdout);
       if (cli_is_tty()) {
         char extra[64];

@@ -54,9 +54,14 @@ void saren_dem_forces(saren_world *w) {
   int contacts = 0, bridges = 0;
   double max_overlap = w->stats.max_overlap;
   const double extra = w->bridge.rupture;
+  unsigned char *restrict asleep = w->asleep;
+  double *restrict still = w->still;
+  const double wake_v2 = w->def.sleep_speed * w->def.sleep_speed;
   pair_list *p = &w->pairs;
   for (int k = 0; k < p->n; k++) {
     const int i = p->i[k], j = p->j[k];
+    /* two sleeping grains: nothing changes between them (history frozen) */
+    if (asleep[i] && asleep[j]) continue;
     const double dx = x[j] - x[i], dy = y[j] - y[i], rs = r[i] + r[j];
     const double d2 = dx * dx + dy * dy;
     if (!p->bridge[k] || !(d2 < (rs + extra) * (rs + extra))) {
@@ -81,6 +86,11 @@ void saren_dem_forces(saren_world *w) {
       if (delta > max_overlap) max_overlap = delta;
     }
     bridges += p->bridge[k];
+    if (asleep[i] != asleep[j]) { /* an awake neighbour that moves wakes a sleeper */
+      const int a = asleep[i] ? j : i, z = asleep[i] ? i : j;
+      const double wr = om[a] * r[a];
+      if (vx[a] * vx[a] + vy[a] * vy[a] + wr * wr > wake_v2 && !w->fixed[a]) { asleep[z] = 0; still[z] = 0.0; }
+    }
     const double Fx = -o.fn_total * nx + o.ft * tx, Fy = -o.fn_total * ny + o.ft * ty;
     fx[i] += Fx; fy[i] += Fy;
     fx[j] -= Fx; fy[j] -= Fy;
@@ -93,6 +103,7 @@ void saren_dem_forces(saren_world *w) {
     if (!wl->active) continue;
     const double reach = w->r_max + extra;
     for (int i = 0; i < n; i++) {
+      if (asleep[i]) continue; /* a wall cannot wake a grain; its contact is frozen */
       const double px = x[i] - wl->x0, py = y[i] - wl->y0;
       /* cheap reject: distance to the segment's line */
       const double perp = -px * wl->uy + py * wl->ux;

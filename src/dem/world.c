@@ -279,6 +279,7 @@ saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err) {
   const double dt = w->dt, hdt = 0.5 * dt;
   const double sleep_v2 = w->def.sleep_speed * w->def.sleep_speed;
   const int sleeping = w->def.sleep_speed > 0.0;
+  const double slow_v2 = w->def.slow_speed * w->def.slow_speed;
   for (long s = 0; s < nsteps; s++) {
     const double gx = w->def.gravity_x, gy = w->def.gravity_y;
     int n = w->n;
@@ -300,7 +301,7 @@ saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err) {
     saren_dem_forces(w);
     /* kick (half); kinetic energy and speed bookkeeping; sleeping */
     double ke = 0.0, v2max = 0.0;
-    long awake = 0;
+    long awake = 0, slow = 0;
     for (int i = 0; i < n; i++) {
       if (w->inv_m[i] == 0.0) continue;
       if (w->asleep[i]) continue;
@@ -312,8 +313,9 @@ saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err) {
       double rot = w->w[i] * w->w[i] / w->inv_i[i];
       ke += 0.5 * (w->m[i] * v2 + rot);
       if (v2 > v2max) v2max = v2;
+      double wr = w->w[i] * w->r[i];
+      if (v2 + wr * wr < slow_v2) slow++;
       if (sleeping) {
-        double wr = w->w[i] * w->r[i];
         if (v2 + wr * wr < sleep_v2) {
           w->still[i] += dt;
           if (w->still[i] >= w->def.sleep_time) { w->asleep[i] = 1; w->vx[i] = w->vy[i] = w->w[i] = 0.0; }
@@ -327,6 +329,7 @@ saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err) {
     w->time += dt;
     w->stats.steps++;
     w->stats.particle_steps += awake;
+    w->stats.slow_steps += slow;
     w->stats.sleeping_steps += (long)(n - awake);
     w->stats.kinetic = ke;
     w->stats.max_speed = sqrt(v2max);

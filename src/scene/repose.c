@@ -85,7 +85,11 @@ saren_status saren_repose_run(const saren_repose_def *d, saren_repose_result *re
   const int rows = (d->count + per_row - 1) / per_row;
   const double top = rows * cell;
 
-  saren_world *w = saren_world_create(&d->world, d->count, err);
+  saren_world_def wdef = d->world;
+  if (wdef.slow_speed <= 0.0) wdef.slow_speed = d->rest_speed * sqrt(g * d->mean_diameter);
+  wdef.sleep_speed = d->sleep_speed * sqrt(g * d->mean_diameter);
+  wdef.sleep_time = d->sleep_time * sqrt(d->mean_diameter / g);
+  saren_world *w = saren_world_create(&wdef, d->count, err);
   if (!w) return err ? err->status : SAREN_ENOMEM;
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   if (!rng) { saren_world_destroy(w); return saren_fail(err, SAREN_ENOMEM, "out of memory (rng)"); }
@@ -114,6 +118,12 @@ saren_status saren_repose_run(const saren_repose_def *d, saren_repose_result *re
   double elapsed;
   if ((st = run_to_rest(w, d, 0, d->settle_time_max, g, &res->settled, &elapsed, err))) goto done;
   res->settle_time = elapsed;
+  {
+    saren_world_stats s0 = saren_world_get_stats(w);
+    double all = (double)s0.particle_steps + (double)s0.sleeping_steps;
+    res->settle_slow_share = s0.particle_steps ? (double)s0.slow_steps / all : 0.0;
+    res->settle_sleep_share = all > 0 ? (double)s0.sleeping_steps / all : 0.0;
+  }
   /* height of the pile's right face before the wall goes */
   saren_grains gr = saren_world_grains(w);
   double h_face0 = 0.0;
