@@ -76,6 +76,8 @@ typedef struct saren_season_def {
   double q_dep;           /* wet deposition while humid [m s^-1] */
   double track_max_age;   /* [s]; 0: tracks last until covered */
   long max_steps;         /* guard against a source that never advances */
+  double settle_v;        /* [m^3] the initial sand settles at θr(settle_v) (the wet grains of the last
+                           * humid season); NaN: at θr(V(t_start)) */
 } saren_season_def;
 
 void saren_season_def_default(saren_season_def *d);
@@ -106,7 +108,7 @@ void saren_season_out_free(saren_season_out *o);
 /* Progress callback (may be NULL): fraction done 0..1 and the current state. */
 typedef void (*saren_season_progress)(double frac, const saren_vstate *st, void *ctx);
 
-/* Run the coupled season: initial settling at θr(V(t_start)) (no tracks),
+/* Run the coupled season: initial settling at θr(settle_v or V(t_start)) (no tracks),
  * then event to event until t_end. The slope is modified in place. */
 saren_status saren_season_run(const saren_season_def *def, saren_vsource *src, const saren_calib *cal,
                               saren_slope *slope, saren_season_out *out, saren_season_progress progress,

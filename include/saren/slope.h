@@ -95,7 +95,7 @@ typedef struct saren_slope_def {
 
 /* Defaults: a concave RSL-like slope 300 m long and 150 m high (cliff/outcrop
  * 60° at the top, then 45, 40, 37, 34, 31, 28, 24, 18, 10°), dx = 1 m,
- * h0 = 0.3 m, rho_bulk = 1600, track_min = 1e-3, h_cover = 1e-4 (see
+ * h0 = 0.3 m, rho_bulk = 1600, track_min = 1e-3, h_cover = 3e-6 (see
  * docs/season.md for the sources and assumptions). */
 void saren_slope_def_default(saren_slope_def *d);
 

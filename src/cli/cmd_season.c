@@ -1,7 +1,342 @@
-/* saren season — not implemented yet (issue 4). */
+/* saren season — a Martian year of bridge water coupled to an RSL slope
+ * (design §3, §5; docs/season.md). Table mode: the 1D sand-thickness model
+ * with θc(V), θr(V) from a `saren calibrate` table.
+ *
+ * V(t) at the sensitive depth comes from (season.source):
+ *   file    a `saren climate` output (bridge_volume(time, depth), rh(time, depth));
+ *   ramp    a synthetic, clearly labelled drying/wetting cycle over Ls (for
+ *           smoke tests and demonstrations, not a site climate). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
 #include "cli.h"
+#include "saren/coupling.h"
+#include "saren/ncout.h"
+#include "saren/orbit.h"
+
+typedef struct season_cfg {
+  char output[SAREN_STR_MAX];
+  char site[SAREN_STR_MAX], site_file[SAREN_STR_MAX], observations[SAREN_STR_MAX];
+  int source; /* 0 file, 1 ramp */
+  char climate_file[SAREN_STR_MAX], v_var[SAREN_STR_MAX], rh_var[SAREN_STR_MAX];
+  double depth, start_ls, sols, output_sols, summary_sols;
+  char table[SAREN_STR_MAX];
+  int model; /* 0 table, 1 dem */
+  saren_slope_def slope;
+  double settle_volume;
+  double rh_min, dep_rate;
+  double v_frac, v_abs;
+  saren_pulse_def pulse;
+  double max_age_sols, fade_frac;
+  /* ramp source */
+  double r_vwet, r_vdry, r_dry0, r_dry1, r_wet0, r_wet1;
+} season_cfg;
+
+/* ---- synthetic ramp: log V falls linearly in Ls over [dry0, dry1], rises over
+ * [wet0, wet1]; humid while Ls is in [wet0, wet1]. Ls from the model orbit. */
+static double ls_in(double ls, double a, double b) { /* fraction of the way through [a, b] (wrapping), or -1 */
+  double span = fmod(b - a + 360.0, 360.0), d = fmod(ls - a + 360.0, 360.0);
+  return d <= span ? (span > 0 ? d / span : 1.0) : -1.0;
+}
+static double ramp_v(double t, void *ctx) {
+  const season_cfg *c = ctx;
+  double ls = saren_orbit_ls(t), lw = log(c->r_vwet), ld = log(c->r_vdry), f;
+  if ((f = ls_in(ls, c->r_dry0, c->r_dry1)) >= 0) return exp(lw + f * (ld - lw));
+  if ((f = ls_in(ls, c->r_wet0, c->r_wet1)) >= 0) return exp(ld + f * (lw - ld));
+  /* between: dry after dry1 until wet0, wet after wet1 until dry0 */
+  return ls_in(ls, c->r_dry1, c->r_wet0) >= 0 ? c->r_vdry : c->r_vwet;
+}
+static double ramp_humid(double t, void *ctx) {
+  const season_cfg *c = ctx;
+  return ls_in(saren_orbit_ls(t), c->r_wet0, c->r_wet1) >= 0;
+}
+
+static void progress_cb(double frac, const saren_vstate *st, void *ctx) {
+  (void)ctx;
+  static double last = -1;
+  if (frac - last < 0.005 && frac < 1) return;
+  last = frac;
+  char extra[96];
+  snprintf(extra, sizeof extra, "Ls %6.1f  V %.3g m^3", st->ls, st->v);
+  cli_progress("season", frac * 100, 100, extra);
+}
+
+static int write_output(const cli_args *a, const season_cfg *c, const char *config_text, const saren_vsource *src,
+                        const saren_calib *cal, const saren_slope *s, const saren_season_out *o, const saren_pulse *p,
+                        int np, const saren_season_metrics *m, saren_error *err) {
+  saren_nc *nc = saren_nc_create(c->output, "Saren season: bridge water coupled to an RSL slope (table mode)", a->argc,
+                                 a->argv, config_text, err);
+  if (!nc) return 1;
+  int n = o->nrec, nx = s->n, ne = o->nflow;
+  double *buf = malloc((size_t)(n > nx ? (n > ne ? n : ne) : (nx > ne ? nx : ne)) * sizeof *buf + sizeof *buf);
+  int *ibuf = malloc((size_t)n * sizeof *ibuf + sizeof *ibuf);
+  saren_status st = SAREN_OK;
+  const char *dt[] = {"time"}, *dx[] = {"x"}, *de[] = {"event"}, *dp[] = {"pulse"}, *dtx[] = {"time", "x"};
+  if (!buf || !ibuf) { st = saren_fail(err, SAREN_ENOMEM, "out of memory writing %s", c->output); goto fail; }
+#define W(call) do { if ((st = (call)) != SAREN_OK) goto fail; } while (0)
+  W(saren_nc_def_dim(nc, "time", (size_t)n));
+  W(saren_nc_def_dim(nc, "x", (size_t)nx));
+  W(saren_nc_def_dim(nc, "event", (size_t)ne)); /* 0: unlimited, no records */
+  W(saren_nc_def_dim(nc, "pulse", (size_t)np));
+  W(saren_nc_def_var(nc, "time", 'd', 1, dt, src->time_units, "model time (seconds since Ls = 0 of the model year; see orbit.h)", "time"));
+  W(saren_nc_def_var(nc, "ls", 'd', 1, dt, "degree", "areocentric solar longitude Ls", NULL));
+  W(saren_nc_def_var(nc, "sol", 'd', 1, dt, "sol", "sols since the start of the coupled run", NULL));
+  W(saren_nc_def_var(nc, "x", 'd', 1, dx, "m", "horizontal distance downslope (cell centre)", NULL));
+  W(saren_nc_def_var(nc, "bedrock_elevation", 'd', 1, dx, "m", "bedrock elevation of the slope profile", NULL));
+  W(saren_nc_def_var(nc, "bridge_volume", 'd', 1, dt, "m3", "liquid bridge volume at the sensitive depth", NULL));
+  W(saren_nc_att_double(nc, "bridge_volume", "depth_m", c->depth));
+  W(saren_nc_def_var(nc, "theta_c", 'd', 1, dt, "degree", "critical angle theta_c(V) from the calibration table", NULL));
+  W(saren_nc_def_var(nc, "theta_r", 'd', 1, dt, "degree", "angle of repose theta_r(V) from the calibration table", NULL));
+  W(saren_nc_def_var(nc, "steepest_slope", 'd', 1, dt, "degree", "steepest sand slope of the profile", NULL));
+  W(saren_nc_def_var(nc, "rsl_length", 'd', 1, dt, "m", "RSL length: planimetric extent of uncovered fresh flow tracks", NULL));
+  W(saren_nc_def_var(nc, "sand_volume", 'd', 1, dt, "m2", "sand volume on the slope per metre of slope width", NULL));
+  W(saren_nc_def_var(nc, "is_event", 'i', 1, dt, "1", "1 where the record is a coupling event (V threshold or theta_c reached the slope)", NULL));
+  W(saren_nc_def_var(nc, "thickness", 'd', 2, dtx, "m", "sand thickness (vertical) on the bedrock", NULL));
+  W(saren_nc_def_var(nc, "event_time", 'd', 1, de, src->time_units, "time of the flow event", NULL));
+  W(saren_nc_def_var(nc, "event_ls", 'd', 1, de, "degree", "Ls of the flow event", NULL));
+  W(saren_nc_def_var(nc, "event_mass", 'd', 1, de, "kg m-1", "sand mass moved by the flow per metre of slope width", NULL));
+  W(saren_nc_def_var(nc, "event_x_top", 'd', 1, de, "m", "uppermost cell that lost sand", NULL));
+  W(saren_nc_def_var(nc, "event_x_runout", 'd', 1, de, "m", "downslope-most cell the flow reached", NULL));
+  W(saren_nc_def_var(nc, "event_runout", 'd', 1, de, "m", "runout: x_runout - x_top", NULL));
+  W(saren_nc_def_var(nc, "pulse_ls", 'd', 1, dp, "degree", "Ls of the lengthening pulse (half of its rise reached)", NULL));
+  W(saren_nc_def_var(nc, "pulse_length", 'd', 1, dp, "m", "lengthening of the RSL during the pulse", NULL));
+  W(saren_nc_def_var(nc, "pulse_rsl_length", 'd', 1, dp, "m", "RSL length at the end of the pulse", NULL));
+  W(saren_nc_att_text(nc, NULL, "site", c->site));
+  W(saren_nc_att_text(nc, NULL, "site_file", c->site_file));
+  W(saren_nc_att_text(nc, NULL, "observations", c->observations));
+  W(saren_nc_att_text(nc, NULL, "slope_model", "table"));
+  W(saren_nc_att_text(nc, NULL, "calibration_table", cal->source));
+  W(saren_nc_att_text(nc, NULL, "v_source", src->name));
+  W(saren_nc_att_double(nc, NULL, "onset_ls", m->onset_ls));
+  W(saren_nc_att_double(nc, NULL, "stop_ls", m->stop_ls));
+  W(saren_nc_att_double(nc, NULL, "fade_ls", m->fade_ls));
+  W(saren_nc_att_double(nc, NULL, "max_rsl_length", m->max_length));
+  W(saren_nc_att_int(nc, NULL, "coupling_events", (int)o->nevents));
+  W(saren_nc_att_int(nc, NULL, "theta_c_events", (int)o->ntheta_events));
+  W(saren_nc_att_double(nc, NULL, "pulse_min_step_m", c->pulse.min_step));
+  W(saren_nc_att_double(nc, NULL, "pulse_window_deg", c->pulse.window));
+  W(saren_nc_enddef(nc));
+#define COL(field) do { for (int i = 0; i < n; i++) buf[i] = o->rec[i].field; } while (0)
+  COL(t); W(saren_nc_put_double(nc, "time", buf));
+  COL(ls); W(saren_nc_put_double(nc, "ls", buf));
+  for (int i = 0; i < n; i++) buf[i] = (o->rec[i].t - o->rec[0].t) / SAREN_MARS_SOL_S;
+  W(saren_nc_put_double(nc, "sol", buf));
+  COL(v); W(saren_nc_put_double(nc, "bridge_volume", buf));
+  COL(theta_c); W(saren_nc_put_double(nc, "theta_c", buf));
+  COL(theta_r); W(saren_nc_put_double(nc, "theta_r", buf));
+  COL(steepest); W(saren_nc_put_double(nc, "steepest_slope", buf));
+  COL(rsl_length); W(saren_nc_put_double(nc, "rsl_length", buf));
+  COL(volume); W(saren_nc_put_double(nc, "sand_volume", buf));
+  for (int i = 0; i < n; i++) ibuf[i] = o->rec[i].event;
+  W(saren_nc_put_int(nc, "is_event", ibuf));
+  W(saren_nc_put_double(nc, "x", s->x));
+  W(saren_nc_put_double(nc, "bedrock_elevation", s->zb));
+  W(saren_nc_put_double(nc, "thickness", o->thickness));
+  for (int k = 0; k < ne; k++) {
+    const saren_flow_event *f = &o->flow[k];
+    double row[6] = {f->t, f->ls, f->mass, f->x_top, f->x_runout, f->runout};
+    const char *names[6] = {"event_time", "event_ls", "event_mass", "event_x_top", "event_x_runout", "event_runout"};
+    for (int j = 0; j < 6; j++) W(saren_nc_put_double_rec(nc, names[j], (size_t)k, &row[j]));
+  }
+  for (int k = 0; k < np; k++) {
+    W(saren_nc_put_double_rec(nc, "pulse_ls", (size_t)k, &p[k].ls));
+    W(saren_nc_put_double_rec(nc, "pulse_length", (size_t)k, &p[k].rise));
+    W(saren_nc_put_double_rec(nc, "pulse_rsl_length", (size_t)k, &p[k].length));
+  }
+#undef COL
+#undef W
+  free(buf);
+  free(ibuf);
+  return saren_nc_close(nc, 1, err) == SAREN_OK ? 0 : 1;
+fail:
+  if (st != SAREN_OK && err && !err->msg[0]) saren_fail(err, st, "%s", saren_nc_error(nc));
+  else if (err) saren_fail(err, st, "%s", saren_nc_error(nc)[0] ? saren_nc_error(nc) : err->msg);
+  free(buf);
+  free(ibuf);
+  saren_nc_close(nc, 0, NULL);
+  return 1;
+}
+
+static void print_summary(const season_cfg *c, const saren_season_out *o, const saren_pulse *p, int np,
+                          const saren_season_metrics *m) {
+  printf("%-12s %-15s %-21s %-13s %5s %12s %9s\n", "sols", "Ls", "V [m^3]", "theta_c [deg]", "flows", "mass [kg/m]",
+         "RSL [m]");
+  double t0 = o->rec[0].t, span = c->summary_sols * SAREN_MARS_SOL_S;
+  int r = 0, f = 0;
+  for (double a = t0; r < o->nrec; a += span) {
+    double b = a + span, vmin = INFINITY, vmax = -INFINITY, cmin = INFINITY, cmax = -INFINITY, mass = 0, len = 0;
+    double ls0 = NAN, ls1 = NAN;
+    int nf = 0, any = 0;
+    for (; r < o->nrec && o->rec[r].t < b; r++) {
+      const saren_season_rec *q = &o->rec[r];
+      if (!any) ls0 = q->ls;
+      any = 1;
+      ls1 = q->ls;
+      vmin = fmin(vmin, q->v); vmax = fmax(vmax, q->v);
+      cmin = fmin(cmin, q->theta_c); cmax = fmax(cmax, q->theta_c);
+      len = q->rsl_length;
+    }
+    for (; f < o->nflow && o->flow[f].t < b; f++) { nf++; mass += o->flow[f].mass; }
+    if (!any) continue;
+    char sols[32], lsr[32], vr[32], cr[32];
+    snprintf(sols, sizeof sols, "%5.0f-%-5.0f", (a - t0) / SAREN_MARS_SOL_S, (b - t0) / SAREN_MARS_SOL_S);
+    snprintf(lsr, sizeof lsr, "%6.1f-%-6.1f", ls0, ls1);
+    snprintf(vr, sizeof vr, "%9.2e-%-9.2e", vmin, vmax);
+    snprintf(cr, sizeof cr, "%5.2f-%-5.2f", cmin, cmax);
+    printf("%-12s %-15s %-21s %-13s %5d %12.4g %9.1f\n", sols, lsr, vr, cr, nf, mass, len);
+  }
+  printf("\npulses (lengthening >= %g m within %g deg Ls): %d\n", c->pulse.min_step, c->pulse.window, np);
+  for (int k = 0; k < np; k++)
+    printf("  pulse %d: Ls %6.1f (from %6.1f to %6.1f), +%.1f m, RSL length %.1f m\n", k + 1, p[k].ls, p[k].ls_start,
+           p[k].ls_end, p[k].rise, p[k].length);
+  printf("\nflows: %d; coupling events: %ld (%ld theta_c reached the slope)\n", o->nflow, o->nevents, o->ntheta_events);
+  printf("onset Ls %.1f, lengthening stops Ls %.1f, faded Ls %.1f, max RSL length %.1f m\n", m->onset_ls, m->stop_ls,
+         m->fade_ls, m->max_length);
+}
 
 int cmd_season(const cli_args *a) {
-  if (a->help) { printf("usage: saren season CONFIG [section.key=value ...]\n\nnot implemented yet\n"); return 0; }
-  return cli_error(a, "not implemented yet");
+  static season_cfg c;
+  memset(&c, 0, sizeof c);
+  snprintf(c.output, sizeof c.output, "runs/out/season.nc");
+  snprintf(c.v_var, sizeof c.v_var, "bridge_volume");
+  snprintf(c.rh_var, sizeof c.rh_var, "rh");
+  c.depth = 0.03;        /* m: flows on dunes are a few cm thick (Dundas et al. 2017 via the seed paper) */
+  c.start_ls = NAN;
+  c.sols = SAREN_MARS_YEAR_SOLS;
+  c.output_sols = 1.0;
+  c.summary_sols = 30.0;
+  saren_slope_def_default(&c.slope);
+  c.settle_volume = NAN;
+  c.rh_min = 0.4;        /* capillary condensation above ~40% RH (seed paper, citing Culligan & Christenson 2014); assumption */
+  c.dep_rate = 3e-8;     /* m/sol: airfall dust, one ~3 µm grain per ~100 sols (Kinch et al. 2007, JGR 112 E06S03) */
+  saren_season_def sd;
+  saren_season_def_default(&sd);
+  c.v_frac = sd.v_frac;
+  c.v_abs = sd.v_abs;
+  saren_pulse_def_default(&c.pulse);
+  c.max_age_sols = 0;
+  c.fade_frac = 0.1;
+  c.r_vwet = 2e-18; c.r_vdry = 1e-20; c.r_dry0 = 220; c.r_dry1 = 320; c.r_wet0 = 340; c.r_wet1 = 60;
+  saren_key keys[] = {
+      {"run.output", SAREN_KEY_STRING, c.output, 0, 0, NULL, "", "output NetCDF file", 0},
+      {"season.site", SAREN_KEY_STRING, c.site, 0, 0, NULL, "", "site name (for the output and compare)", 0},
+      {"season.site_file", SAREN_KEY_STRING, c.site_file, 0, 0, NULL, "", "the site file in climate/ (recorded in the output)", 0},
+      {"season.observations", SAREN_KEY_STRING, c.observations, 0, 0, NULL, "", "observed windows (climate/<site>_obs.ini), used by saren compare", 0},
+      {"season.source", SAREN_KEY_ENUM, &c.source, 0, 0, "file|ramp", "", "V(t): a saren climate output file, or a synthetic ramp (tests/demos)", 0},
+      {"season.climate_file", SAREN_KEY_STRING, c.climate_file, 0, 0, NULL, "", "saren climate output (source = file)", 0},
+      {"season.v_var", SAREN_KEY_STRING, c.v_var, 0, 0, NULL, "", "bridge volume variable (time, depth) in the climate file", 0},
+      {"season.rh_var", SAREN_KEY_STRING, c.rh_var, 0, 0, NULL, "", "RH variable (time, depth) in the climate file (surface = depth 0)", 0},
+      {"season.depth", SAREN_KEY_DOUBLE, &c.depth, 0, 10, NULL, "m", "sensitive depth: flows are a few cm thick (Dundas et al. 2017 via the seed paper)", 0},
+      {"season.start_ls", SAREN_KEY_DOUBLE, &c.start_ls, 0, 360, NULL, "deg", "Ls at which the coupled run starts (NaN: start of the source)", 0},
+      {"season.sols", SAREN_KEY_DOUBLE, &c.sols, 0.01, 1e5, NULL, "sol", "length of the coupled run (one Mars year = 668.59)", 0},
+      {"season.output_sols", SAREN_KEY_DOUBLE, &c.output_sols, 1e-3, 1e3, NULL, "sol", "regular output spacing (events add records)", 0},
+      {"season.summary_sols", SAREN_KEY_DOUBLE, &c.summary_sols, 1, 1e4, NULL, "sol", "sol range per line of the printed summary", 0},
+      {"calibration.table", SAREN_KEY_STRING, c.table, 0, 0, NULL, "", "theta_c(V), theta_r(V) table written by saren calibrate (required)", 0},
+      {"slope.model", SAREN_KEY_ENUM, &c.model, 0, 0, "table|dem", "", "table: 1D sand thickness; dem: 2D DEM strip", 0},
+      {"slope.profile_x", SAREN_KEY_LIST, &c.slope.profile_x, -1e5, 1e5, NULL, "m", "bedrock profile: horizontal distance downslope", 0},
+      {"slope.profile_z", SAREN_KEY_LIST, &c.slope.profile_z, -1e5, 1e5, NULL, "m", "bedrock profile: elevation", 0},
+      {"slope.dx", SAREN_KEY_DOUBLE, &c.slope.dx, 1e-3, 1e3, NULL, "m", "cell width", 0},
+      {"slope.h0", SAREN_KEY_DOUBLE, &c.slope.h0, 0, 100, NULL, "m", "initial sand thickness before settling (assumption)", 0},
+      {"slope.settle_volume", SAREN_KEY_DOUBLE, &c.settle_volume, 0, 1e-12, NULL, "m^3", "V whose theta_r the initial sand settles at (NaN: V at the start)", 0},
+      {"slope.rho_bulk", SAREN_KEY_DOUBLE, &c.slope.rho_bulk, 100, 5000, NULL, "kg m^-3", "bulk density (InSight 1470-1730, Spohn et al. 2024)", 0},
+      {"slope.track_min", SAREN_KEY_DOUBLE, &c.slope.track_min, 1e-9, 10, NULL, "m", "sand passing through a cell that marks a track (assumption)", 0},
+      {"deposit.rh_min", SAREN_KEY_DOUBLE, &c.rh_min, 0, 2, NULL, "", "a sol is humid when its maximum surface RH reaches this", 0},
+      {"deposit.rate", SAREN_KEY_DOUBLE, &c.dep_rate, 0, 1, NULL, "m/sol", "wet deposition on humid sols (Kinch et al. 2007 airfall rate)", 0},
+      {"deposit.h_cover", SAREN_KEY_DOUBLE, &c.slope.h_cover, 1e-12, 10, NULL, "m", "deposit that erases a track (one dust grain layer)", 0},
+      {"coupling.v_frac", SAREN_KEY_DOUBLE, &c.v_frac, 1e-6, 100, NULL, "", "relative change of V that makes an event", 0},
+      {"coupling.v_abs", SAREN_KEY_DOUBLE, &c.v_abs, 0, 1e-12, NULL, "m^3", "smallest change of V that makes an event", 0},
+      {"pulse.min_step", SAREN_KEY_DOUBLE, &c.pulse.min_step, 1e-6, 1e5, NULL, "m", "lengthening that makes a pulse", 0},
+      {"pulse.window", SAREN_KEY_DOUBLE, &c.pulse.window, 1e-3, 360, NULL, "deg", "within this Ls window", 0},
+      {"pulse.smooth", SAREN_KEY_DOUBLE, &c.pulse.smooth, 0, 90, NULL, "deg", "running-median half-width before detection", 0},
+      {"rsl.max_age_sols", SAREN_KEY_DOUBLE, &c.max_age_sols, 0, 1e5, NULL, "sol", "tracks older than this stop counting (0: until covered)", 0},
+      {"rsl.fade_fraction", SAREN_KEY_DOUBLE, &c.fade_frac, 0, 1, NULL, "", "faded when the length falls to this fraction of its maximum", 0},
+      {"ramp.v_wet", SAREN_KEY_DOUBLE, &c.r_vwet, 1e-30, 1e-12, NULL, "m^3", "ramp source: wet V", 0},
+      {"ramp.v_dry", SAREN_KEY_DOUBLE, &c.r_vdry, 1e-30, 1e-12, NULL, "m^3", "ramp source: dry V", 0},
+      {"ramp.dry_start", SAREN_KEY_DOUBLE, &c.r_dry0, 0, 360, NULL, "deg", "ramp source: Ls where drying starts", 0},
+      {"ramp.dry_end", SAREN_KEY_DOUBLE, &c.r_dry1, 0, 360, NULL, "deg", "ramp source: Ls where V reaches v_dry", 0},
+      {"ramp.wet_start", SAREN_KEY_DOUBLE, &c.r_wet0, 0, 360, NULL, "deg", "ramp source: Ls where wetting (and humidity) starts", 0},
+      {"ramp.wet_end", SAREN_KEY_DOUBLE, &c.r_wet1, 0, 360, NULL, "deg", "ramp source: Ls where V is back at v_wet (humid until here)", 0},
+  };
+  int nk = (int)(sizeof keys / sizeof keys[0]);
+  if (a->help) {
+    cli_help(a, "runs/season_<site>.ini [section.key=value ...]",
+             "Couples the bridge volume V(t) at the sensitive depth to a sand slope, from event to event, and writes\n"
+             "V, theta_c(t), theta_r(t), the steepest slope, flow events, RSL length, pulses and thickness(time, x)\n"
+             "to NetCDF (docs/season.md). Compare with observations: saren compare <output.nc>.",
+             keys, nk);
+    return 0;
+  }
+  if (cli_load(a, keys, nk)) return 1;
+  if (c.model == 1)
+    return cli_error(a, "slope.model = dem is not available yet (the DEM strip of issue 4 is being written); use slope.model = table");
+  saren_error err = {0};
+  if (!c.table[0]) return cli_error(a, "key 'calibration.table' is required: a theta_c(V), theta_r(V) table written by saren calibrate");
+  saren_calib cal;
+  if (saren_calib_read(&cal, c.table, &err)) return cli_error(a, err.msg);
+  saren_vsource src;
+  saren_status st;
+  if (c.source == 0) {
+    if (!c.climate_file[0]) { saren_calib_free(&cal); return cli_error(a, "season.source = file needs season.climate_file (a saren climate output)"); }
+    st = saren_vsource_file(&src, c.climate_file, c.v_var, c.rh_var, c.depth, c.rh_min, &err);
+  } else {
+    double t0 = isnan(c.start_ls) ? 0.0 : saren_orbit_time_of_ls(c.start_ls);
+    st = saren_vsource_func(&src, ramp_v, NULL, ramp_humid, &c, t0, t0 + c.sols * SAREN_MARS_SOL_S, SAREN_MARS_SOL_S / 8, 1.0, &err);
+    if (!st) snprintf(src.name, sizeof src.name, "synthetic ramp (not a climate): log V from %g to %g m^3 over Ls %g-%g, back over Ls %g-%g (humid)",
+                      c.r_vwet, c.r_vdry, c.r_dry0, c.r_dry1, c.r_wet0, c.r_wet1);
+  }
+  if (st) { saren_calib_free(&cal); return cli_error(a, err.msg); }
+  saren_season_def sd2 = sd;
+  sd2.v_frac = c.v_frac;
+  sd2.v_abs = c.v_abs;
+  sd2.output_dt = c.output_sols * SAREN_MARS_SOL_S;
+  sd2.q_dep = c.dep_rate / SAREN_MARS_SOL_S;
+  sd2.track_max_age = c.max_age_sols * SAREN_MARS_SOL_S;
+  sd2.settle_v = c.settle_volume;
+  if (!isnan(c.start_ls) && c.source == 0) {
+    double y = SAREN_MARS_YEAR_S, tl = saren_orbit_time_of_ls(c.start_ls);
+    sd2.t_start = src.t_start + fmod(fmod(tl - src.t_start, y) + y, y);
+  } else {
+    sd2.t_start = src.t_start;
+  }
+  sd2.t_end = sd2.t_start + c.sols * SAREN_MARS_SOL_S;
+  saren_slope s;
+  if (saren_slope_create(&s, &c.slope, &err)) { saren_vsource_free(&src); saren_calib_free(&cal); return cli_error(a, err.msg); }
+  saren_season_out o;
+  clock_t c0 = clock();
+  st = saren_season_run(&sd2, &src, &cal, &s, &o, cli_is_tty() ? progress_cb : NULL, NULL, &err);
+  cli_progress_end();
+  if (st) { saren_season_out_free(&o); goto fail; }
+  double wall = (double)(clock() - c0) / CLOCKS_PER_SEC;
+  double *ls = malloc((size_t)o.nrec * sizeof *ls), *len = malloc((size_t)o.nrec * sizeof *len);
+  saren_pulse p[SAREN_LIST_MAX];
+  int np = 0;
+  saren_season_metrics m;
+  if (!ls || !len) { free(ls); free(len); saren_season_out_free(&o); saren_fail(&err, SAREN_ENOMEM, "out of memory"); goto fail; }
+  for (int i = 0; i < o.nrec; i++) { ls[i] = o.rec[i].ls; len[i] = o.rec[i].rsl_length; }
+  np = saren_pulses_detect(&c.pulse, ls, len, o.nrec, p, SAREN_LIST_MAX);
+  if (np < 0) np = 0;
+  if (np > SAREN_LIST_MAX) np = SAREN_LIST_MAX;
+  saren_season_metrics_compute(ls, len, o.nrec, c.fade_frac, &m);
+  free(ls);
+  free(len);
+  printf("saren season: %s, %s\n  V source: %s\n  calibration: %s (%d volumes)\n  slope: %d cells of %g m, sand %.2f m^3/m\n\n",
+         c.site[0] ? c.site : "(no site name)", "table mode", src.name, cal.source, cal.n, s.n, s.dx,
+         o.nrec ? o.rec[0].volume : 0.0);
+  print_summary(&c, &o, p, np, &m);
+  char *cfg = saren_config_dump(keys, nk);
+  int rc = write_output(a, &c, cfg, &src, &cal, &s, &o, p, np, &m, &err);
+  free(cfg);
+  printf("coupled run: %.2f s CPU; wrote %s\n", wall, rc ? "nothing" : c.output);
+  saren_season_out_free(&o);
+  saren_slope_free(&s);
+  saren_vsource_free(&src);
+  saren_calib_free(&cal);
+  return rc ? cli_error(a, err.msg) : 0;
+fail:
+  saren_slope_free(&s);
+  saren_vsource_free(&src);
+  saren_calib_free(&cal);
+  return cli_error(a, err.msg);
 }

@@ -41,7 +41,7 @@ int main(int argc, char **argv) {
       cli_args a;
       /* saren bench NAME ...: parse from NAME on, so NAME takes the command's place */
       int shift = (strcmp(argv[1], "bench") == 0 && argc > 2 && argv[2][0] != '-') ? 1 : 0;
-      int rc = cli_parse(argc - shift, argv + shift, &a);
+      int rc = cli_parse(strcmp(argv[1], "compare") == 0 ? 2 : argc - shift, argv + shift, &a); /* compare parses its own two positionals */
       a.argc = argc;
       a.argv = argv;
       if (rc == 0) rc = commands[i].run(&a);

@@ -15,6 +15,7 @@ void saren_season_def_default(saren_season_def *d) {
   d->q_dep = 0.0;
   d->track_max_age = 0.0;
   d->max_steps = 10000000;
+  d->settle_v = NAN;
 }
 
 void saren_season_out_free(saren_season_out *o) {
@@ -84,9 +85,12 @@ saren_status saren_season_run(const saren_season_def *def, saren_vsource *src, c
   }
   double t0 = st.t;
   if (!(t_end > t0)) return saren_fail(err, SAREN_EINVAL, "season: empty time range [%g, %g] s", t0, t_end);
-  double tc = saren_calib_theta_c(cal, st.v), tr = saren_calib_theta_r(cal, st.v);
-  /* initial settling: the wet sand comes to rest at θr(V(t0)); no tracks */
+  double vs = isnan(def->settle_v) ? st.v : def->settle_v;
+  double tc = saren_calib_theta_c(cal, vs), tr = saren_calib_theta_r(cal, vs);
+  /* initial settling: the wet sand comes to rest at θr(V_settle); no tracks */
   if ((s = saren_slope_relax(slope, tc, tr, 1, st.t, NULL, err))) return s;
+  tc = saren_calib_theta_c(cal, st.v);
+  tr = saren_calib_theta_r(cal, st.v);
   if ((s = add_rec(out, slope, &st, tc, tr, st.t, def->track_max_age, 0, err))) return s;
   double v_ref = st.v, next_out = t0 + def->output_dt;
   long steps = 0;

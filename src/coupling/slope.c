@@ -47,7 +47,8 @@ void saren_slope_def_default(saren_slope_def *d) {
   d->h0 = 0.3;          /* assumption: a few tens of cm of sand (flows are a few cm thick, Dundas et al. 2017 via the seed paper) */
   d->rho_bulk = 1600.0; /* InSight HP3 bulk density 1470–1730 kg m^-3 (Spohn et al. 2024; parameters.md) */
   d->track_min = 1e-3;  /* assumption: ~4 grain diameters of 250 µm sand must pass to darken a track */
-  d->h_cover = 1e-4;    /* assumption: ~100 µm of fines cover a track (a few dust grain layers) */
+  d->h_cover = 3e-6;    /* one airfall-dust grain layer (~3 µm): Kinch et al. 2007 (JGR 112 E06S03) see a clearly
+                         * dust-coated target (optical depth ~0.4) once about one grain diameter has settled */
 }
 
 void saren_slope_free(saren_slope *s) {
@@ -200,7 +201,7 @@ double saren_slope_deposit(saren_slope *s, double dh, double theta_max) {
     if (s->flux[i] > 0) { s->h[i] += dh; added += dh; }
     if (!isnan(s->track_t[i])) {
       s->cover[i] += dh;
-      if (s->cover[i] >= s->h_cover) { s->track_t[i] = NAN; s->cover[i] = 0.0; }
+      if (s->cover[i] >= s->h_cover * (1.0 - 1e-9)) { s->track_t[i] = NAN; s->cover[i] = 0.0; }
     }
   }
   return added * s->dx;
