@@ -21,3 +21,6 @@ while read -r name args; do
   "$saren" repose $args run.output="$out/$name.nc" > "$log.tmp" 2>&1 && mv "$log.tmp" "$log" || {
     mv "$log.tmp" "$log.failed"; echo "point $name failed (see $log.failed)" >&2; }
 done < "$points"
+# collect what is done into docs/data/<points name>.csv
+base=$(basename "$points"); base=${base%.*}
+python3 "$(dirname "$0")/collect.py" "$points" "docs/data/$base.csv"

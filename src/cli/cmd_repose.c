@@ -245,40 +245,49 @@ static int cmp_double(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-/* Particle-steps per second of the repose scene on one core: the fall of the
- * 800 grains (the phase that dominates the cost) for bench.sim_time seconds of
- * simulated time, repeated bench.repeats times; median reported. */
+/* Particle-steps per second of the repose scene on one core: the whole test
+ * (fall, wall removal, flow to rest) of the 800-grain pile, bench.repeats
+ * times; the median is reported. Particle-steps count integrated (awake)
+ * grain-steps only, so sleeping does not inflate the number; the effective
+ * rate (all grains x steps / wall time) is printed beside it. */
 int bench_repose(const cli_args *a) {
   dem_opts o;
   saren_key keys[DEM_MAX_KEYS + 2];
   int nk = dem_keys(&o, keys, "runs/out/bench.nc");
-  int repeats = 5;
-  double sim_time = 0.05;
+  int repeats = 3;
   keys[nk++] = (saren_key){"bench.repeats", SAREN_KEY_INT, &repeats, 1, 1000, NULL, "", "repetitions (median reported)", 0};
-  keys[nk++] = (saren_key){"bench.sim_time", SAREN_KEY_DOUBLE, &sim_time, 1e-6, 100, NULL, "s", "simulated time per repetition (settling phase)", 0};
   if (a->help) {
-    cli_help(a, SYNOPSIS, "Throughput of the 800-grain repose scene on one core (particle-steps per second).\n"
-                          "Last line: particle_steps_per_s=<median>.", keys, nk);
+    cli_args b = *a;
+    b.cmd = "bench repose";
+    cli_help(&b, SYNOPSIS, "Throughput of the 800-grain repose scene (seed run.seed) on one core.\n"
+                           "Last line: particle_steps_per_s=<median>.", keys, nk);
     return 0;
   }
   if (cli_load(a, keys, nk)) return 1;
   dem_apply(&o);
-  o.def.settle_time_max = sim_time;
-  o.def.flow_time_max = 1e-9; /* measure the fall only */
-  double *rate = calloc((size_t)repeats, sizeof *rate);
-  printf("bench repose: %d grains, k = %g N/m, dt = t_c/%g, V = %g m^3, %g s simulated per repetition, %d repetitions, 1 thread\n",
-         o.def.count, o.def.world.k, o.tc_per_dt, o.def.world.bridge_volume, sim_time, repeats);
+  o.def.seed = (unsigned long)o.seed;
+  double *rate = calloc((size_t)repeats, sizeof *rate), *eff = calloc((size_t)repeats, sizeof *eff);
+  printf("bench repose: %d grains, k = %g N/m, dt = t_c/%g, V = %g m^3, sleep.speed = %g, %d repetitions, 1 thread\n",
+         o.def.count, o.def.world.k, o.tc_per_dt, o.def.world.bridge_volume, o.def.sleep_speed, repeats);
   for (int k = 0; k < repeats; k++) {
     saren_repose_result res;
     saren_error err = {0};
-    if (saren_repose_run(&o.def, &res, &err) != SAREN_OK) { free(rate); return cli_error(a, err.msg); }
+    if (saren_repose_run(&o.def, &res, &err) != SAREN_OK) { free(rate); free(eff); return cli_error(a, err.msg); }
     rate[k] = (double)res.particle_steps / res.wall_time;
-    printf("repetition %d: %ld particle-steps in %.3f s = %.4g per s\n", k + 1, res.particle_steps, res.wall_time, rate[k]);
+    eff[k] = ((double)res.particle_steps + (double)res.sleeping_steps) / res.wall_time;
+    printf("repetition %d: theta_r %.2f deg, %ld steps, %ld particle-steps (+%ld slept) in %.3f s = %.4g per s "
+           "(effective %.4g per s)\n",
+           k + 1, res.theta_r, res.steps, res.particle_steps, res.sleeping_steps, res.wall_time, rate[k], eff[k]);
+    fflush(stdout);
     saren_repose_result_free(&res);
   }
   qsort(rate, (size_t)repeats, sizeof *rate, cmp_double);
+  qsort(eff, (size_t)repeats, sizeof *eff, cmp_double);
   double med = repeats % 2 ? rate[repeats / 2] : 0.5 * (rate[repeats / 2 - 1] + rate[repeats / 2]);
+  double mede = repeats % 2 ? eff[repeats / 2] : 0.5 * (eff[repeats / 2 - 1] + eff[repeats / 2]);
+  printf("effective_particle_steps_per_s=%.6g\n", mede);
   printf("particle_steps_per_s=%.6g\n", med);
   free(rate);
+  free(eff);
   return 0;
 }
