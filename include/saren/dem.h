@@ -97,6 +97,9 @@ void saren_world_set_domain(saren_world *w, double xmin, double xmax, double ymi
 void saren_world_set_gravity(saren_world *w, double gx, double gy);
 saren_status saren_world_set_bridge_volume(saren_world *w, double V, saren_error *err);
 
+/* Change sleeping between steps (speed 0: off); wakes every grain. */
+void saren_world_set_sleep(saren_world *w, double speed, double time);
+
 /* Checks the parameters (Willett validity for the smallest grain, k > 0, ...),
  * fixes dt and damping from the smallest grain, builds the neighbour list. */
 saren_status saren_world_prepare(saren_world *w, saren_error *err);

@@ -27,6 +27,7 @@ typedef struct saren_repose_def {
   double rest_time;        /* at-rest hold / sqrt(d_mean / g); 5 */
   double sleep_speed;      /* sleeping: grains slower than this / sqrt(g d_mean)...; 0 = off */
   double sleep_time;       /* ...for this / sqrt(d_mean / g) sleep (docs/performance.md) */
+  int sleep_during_flow;   /* 0: sleep during the fall only (default); 1: also during the flow */
   double settle_time_max;  /* limit for the fall [s]; 5 */
   double flow_time_max;    /* limit for the flow [s]; 5 */
   unsigned long seed;      /* GSL mt19937 seed */
@@ -66,5 +67,102 @@ void saren_repose_result_free(saren_repose_result *res);
  * angle atan(y / (x_right - x)) in degrees (y measured from the floor at 0).
  * Returns NAN if no grain is within reach. */
 double saren_pile_angle(const double *x, const double *y, int n, double x_at, double half_width, double x_right);
+
+
+/* ---- tilt: critical and repose angles of a layer on a tilting rough bed ----
+ *
+ * Tilting box (design §0): a bed of glued (fixed) grains, one row of touching
+ * grains of the same size distribution sitting on a floor (y = 0) from x = 0
+ * to x = L = length * d_mean, closed by end walls at x = 0 and x = L
+ * (no periodic boundaries exist; the walls keep the layer from draining off
+ * the ends, and L >> the layer thickness keeps their support local). A layer
+ * of thickness * length mobile grains (so `thickness` grains per column) is
+ * dropped from one-per-cell positions (cell_size * d_max cells, as in
+ * repose) and settles with gravity at the starting inclination tilt_start.
+ * The inclination is the direction of gravity, g (sin theta, -cos theta): the
+ * bed stays along x and the layer flows toward +x. theta rises at tilt_rate
+ * [deg per sqrt(d_mean/g)], updated every few steps, until the layer fails.
+ *
+ * theta_c (a ramp with holds): whenever the mean downslope speed of the
+ * mobile grains exceeds trigger_speed * sqrt(g d_mean) (a slip), the
+ * inclination is held; if the layer's mean downslope displacement since the
+ * slip began reaches fail_displacement * d_mean before it comes to rest, the
+ * layer has failed at the held inclination theta_c_bed; otherwise (a
+ * precursor: local rearrangement, compaction against the downslope wall) the
+ * ramp resumes. Elastic creep cannot fire it: the soft spring's deformation
+ * under weight and cohesion is F/k ~ 1e-7 m = 4e-4 d at k = 10 N/m, and
+ * precursor slips move the layer's mean by < 0.05 d (docs/tilt.md).
+ * theta_c is the free surface's angle to the horizontal when the failing slip
+ * began, theta_c_bed - atan(surface slope in the bed frame), measured like
+ * theta_r below, so that theta_c - theta_r is the drop of the same surface
+ * (a settled surface is parallel to the bed within about a degree).
+ * theta_r: the held inclination theta_c_bed is kept while the avalanche
+ * runs out and stops against the downslope wall (at rest: the repose
+ * criterion); theta_r is the angle to the horizontal of the deposit's free
+ * surface: theta_c_bed - atan(slope), with the slope (bed frame) of a
+ * least-squares line through the highest grain centre per d_max-wide bin,
+ * leaving out bins within 2 d_max of a wall and bins with less than 1.5 d_mean
+ * of deposit over the bed. A layer that does not fail by tilt_max is flagged;
+ * by convention
+ * theta_c = theta_r = tilt_max (90: the layer hangs, like repose's 90). */
+typedef struct saren_tilt_def {
+  saren_world_def world;   /* contact, bridge; |gravity| sets g (its direction is replaced) */
+  double mean_diameter;    /* [m]; 250e-6 (paper Fig. 2: 200-300 um) */
+  double diameter_spread;  /* diameters uniform in mean +- spread [m]; 50e-6 (paper §3.3) */
+  double cell_size;        /* generation cell / d_max; 2 (paper §3.3) */
+  double thickness;        /* mobile grains per column (layer thickness in grains); 6 */
+  double length;           /* bed length / d_mean; 40 */
+  double tilt_start;       /* inclination while settling and at the start of the ramp [deg]; 0 */
+  double tilt_rate;        /* [deg per sqrt(d_mean/g)]; 0.2 */
+  double tilt_max;         /* give up above this [deg]; 90 */
+  double trigger_speed;    /* slip trigger: mean downslope speed / sqrt(g d_mean); 0.005 */
+  double fail_displacement;/* failure: mean downslope displacement in one slip / d_mean; 0.2 */
+  double rest_speed;       /* at-rest speed / sqrt(g d_mean); 0.01 */
+  double rest_time;        /* at-rest hold / sqrt(d_mean / g); 5 */
+  double sleep_speed;      /* sleeping, as in repose (0 = off) [sqrt(g d_mean)] */
+  double sleep_time;       /* [sqrt(d_mean / g)] */
+  double settle_time_max;  /* limit for the fall [s]; 5 */
+  double flow_time_max;    /* limit for the run-out at theta_c [s]; 5 */
+  unsigned long seed;      /* GSL mt19937 seed */
+  int keep_grains;         /* 1: return final grain positions */
+  void (*progress)(void *user, int phase, double value); /* phase 0 settle (sim s), 1 tilt (deg), 2 run-out (sim s) */
+  void *progress_user;
+} saren_tilt_def;
+
+saren_tilt_def saren_default_tilt_def(void);
+
+typedef struct saren_tilt_result {
+  double theta_c;          /* [deg] free-surface angle to the horizontal when the failing slip began (tilt_max if no failure) */
+  double theta_c_bed;      /* [deg] bed inclination at failure (the held tilt) */
+  double surface_tilt_c;   /* [deg] surface angle relative to the bed when the failing slip began */
+  double theta_r;          /* [deg] free-surface angle of the deposit (tilt_max if it did not fail; NaN if unmeasurable) */
+  double surface_tilt0;    /* [deg] settled surface angle relative to the bed before tilting (~0) */
+  double fit_rms;          /* [m] rms residual of the final surface line */
+  int surface_bins;        /* bins in the final surface fit */
+  int failed;              /* 1: failed below tilt_max */
+  int slips;               /* slips that stopped before d_fail (precursors) */
+  int settled;             /* 1: at rest before settle_time_max */
+  int at_rest;             /* 1: run-out at rest before flow_time_max */
+  int lost;                /* grains that left the box */
+  int n_mobile, n_bed;     /* grains */
+  double layer_thickness;  /* settled mean thickness above the bed top / d_mean */
+  double disp_final;       /* mean downslope displacement at rest / d_mean */
+  double bed_max_move;     /* largest displacement of a glued grain [m] (0 by construction) */
+  double settle_time, tilt_time, flow_time; /* simulated [s]: fall, tilting (with holds), run-out after failure */
+  double hold_time;        /* simulated time spent in holds at slips (part of tilt_time) [s] */
+  double wall_time;        /* [s] */
+  double max_overlap;      /* largest overlap in tilting and run-out [m] */
+  double dt, t_c;          /* [s] */
+  long steps, particle_steps;
+  int n_final;             /* grains in x, y, r, fixed (keep_grains) */
+  double *x, *y, *r;
+  unsigned char *fixed;    /* caller frees with saren_tilt_result_free */
+} saren_tilt_result;
+
+/* Checks a definition without running it (the messages name the config key). */
+saren_status saren_tilt_check(const saren_tilt_def *def, saren_error *err);
+/* One run; res is filled even on failure (wall_time, what was reached). */
+saren_status saren_tilt_run(const saren_tilt_def *def, saren_tilt_result *res, saren_error *err);
+void saren_tilt_result_free(saren_tilt_result *res);
 
 #endif

@@ -46,6 +46,7 @@ int dem_keys(dem_opts *o, saren_key *keys, const char *default_output) {
   K("rest.time", SAREN_KEY_DOUBLE, &d->rest_time, 0, 1e4, NULL, "sqrt(d/g)", "... for this long");
   K("sleep.speed", SAREN_KEY_DOUBLE, &d->sleep_speed, 0, 1, NULL, "sqrt(g d)", "grains slower than this sleep (0 = no sleeping; docs/performance.md)");
   K("sleep.time", SAREN_KEY_DOUBLE, &d->sleep_time, 0, 1e4, NULL, "sqrt(d/g)", "... after this long");
+  K("sleep.during_flow", SAREN_KEY_BOOL, &d->sleep_during_flow, 0, 0, NULL, "", "also sleep after the wall is removed (changes creeping piles; docs/performance.md)");
   K("run.settle_time_max", SAREN_KEY_DOUBLE, &d->settle_time_max, 1e-6, 1e4, NULL, "s", "time limit of the fall (reported if hit)");
   K("run.flow_time_max", SAREN_KEY_DOUBLE, &d->flow_time_max, 1e-6, 1e4, NULL, "s", "time limit of the flow (reported if hit)");
   K("run.seeds", SAREN_KEY_INT, &o->seeds, 1, 10000, NULL, "", "number of seeds (runs)");

@@ -139,6 +139,12 @@ void saren_world_set_gravity(saren_world *w, double gx, double gy) {
   for (int i = 0; i < w->n; i++) { w->asleep[i] = 0; w->still[i] = 0.0; }
 }
 
+void saren_world_set_sleep(saren_world *w, double speed, double time) {
+  w->def.sleep_speed = speed;
+  w->def.sleep_time = time;
+  for (int i = 0; i < w->n; i++) { w->asleep[i] = 0; w->still[i] = 0.0; }
+}
+
 /* Bridge law constants and the list cutoff follow from V. */
 static saren_status setup_bridge(saren_world *w, double V, saren_error *err) {
   if (!isfinite(V) || V < 0.0)

@@ -129,6 +129,7 @@ saren_status saren_repose_run(const saren_repose_def *d, saren_repose_result *re
   double h_face0 = 0.0;
   for (int i = 0; i < gr.n; i++)
     if (gr.x[i] > xr - dmax && gr.y[i] > h_face0) h_face0 = gr.y[i];
+  if (!d->sleep_during_flow) saren_world_set_sleep(w, 0.0, 0.0);
   saren_world_remove_wall(w, right);
   saren_world_reset_max_overlap(w);
   if ((st = run_to_rest(w, d, 1, d->flow_time_max, g, &res->at_rest, &elapsed, err))) goto done;

@@ -6,3 +6,5 @@ saren_test(test_bridge_dem test_bridge_dem.c)
 saren_test(test_pile_angle test_pile_angle.c)
 add_test(NAME dem_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh ${SAREN_EXE} ${CF_CHECK}
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME dem_sleep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sleep.sh ${SAREN_EXE}
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
