@@ -50,6 +50,7 @@ typedef struct saren_repose_result {
   int remaining;           /* grains left in the pile */
   double settle_time, flow_time; /* simulated [s] */
   double wall_time;        /* [s] */
+  double cpu_time;         /* CPU time of the calling thread [s] (robust to a loaded machine) */
   double max_overlap;      /* largest overlap during the flow [m] */
   double mean_overlap_rest;/* mean overlap of contacts in the final pile [m] */
   double dt, t_c;          /* [s] */
@@ -113,7 +114,7 @@ typedef struct saren_tilt_def {
   double thickness;        /* mobile grains per column (layer thickness in grains); 6 */
   double length;           /* bed length / d_mean; 40 */
   double tilt_start;       /* inclination while settling and at the start of the ramp [deg]; 0 */
-  double tilt_rate;        /* [deg per sqrt(d_mean/g)]; 0.2 */
+  double tilt_rate;        /* [deg per sqrt(d_mean/g)]; 0.4 (docs/tilt.md) */
   double tilt_max;         /* give up above this [deg]; 90 */
   double trigger_speed;    /* slip trigger: mean downslope speed / sqrt(g d_mean); 0.005 */
   double fail_displacement;/* failure: mean downslope displacement in one slip / d_mean; 0.2 */
@@ -151,6 +152,7 @@ typedef struct saren_tilt_result {
   double settle_time, tilt_time, flow_time; /* simulated [s]: fall, tilting (with holds), run-out after failure */
   double hold_time;        /* simulated time spent in holds at slips (part of tilt_time) [s] */
   double wall_time;        /* [s] */
+  double cpu_time;         /* CPU time of the calling thread [s] (robust to a loaded machine) */
   double max_overlap;      /* largest overlap in tilting and run-out [m] */
   double dt, t_c;          /* [s] */
   long steps, particle_steps;

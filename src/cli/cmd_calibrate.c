@@ -1,7 +1,421 @@
-/* saren calibrate — not implemented yet (issue 4). */
+/* saren calibrate — tables theta_c(V), theta_r(V) over bridge volume from the
+ * tilt scene (and theta_r(V) from the repose scene for comparison), over seeds,
+ * all (V, seed, scene) jobs in parallel; resumable through a journal file. */
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
 #include "cli.h"
+#include "saren/contact.h"
+#include "tilt_keys.h"
+
+static const char *SYNOPSIS = "[config.ini] [section.key=value ...]";
+static const char *DESCRIPTION =
+    "Runs `saren tilt` (theta_c, theta_r) and, with calibrate.repose, `saren repose` (theta_r of the paper's\n"
+    "box collapse) for every bridge volume in calibrate.volumes and every seed, all jobs in parallel over\n"
+    "run.threads. Finished jobs are appended to <run.output>.journal; a rerun with the same config skips them\n"
+    "(calibrate.resume). Output: NetCDF table theta_c(volume), theta_r(volume) with spreads, theta_r_repose(volume),\n"
+    "and the per-run values (volume, run); `saren season` reads it (slope.model = table).";
+
+/* 0 and 7 log-spaced values over 1e-19 ... 1e-17 m^3 (paper Fig. 2 range), 3.5 per decade */
+static const double DEFAULT_VOLUMES[] = {0.0, 1e-19, 2.154e-19, 4.642e-19, 1e-18, 2.154e-18, 4.642e-18, 1e-17};
+
+typedef struct job {
+  int kind;  /* 0 tilt, 1 repose */
+  int iv, k; /* volume index, seed index */
+} job;
+
+typedef struct tilt_rec {
+  int done, status, failed, at_rest, settled, lost, slips;
+  double theta_c, theta_r, theta_c_bed, wall;
+} tilt_rec;
+
+typedef struct repose_rec {
+  int done, status, flowed, at_rest, settled, lost;
+  double theta_r, wall;
+} repose_rec;
+
+static int tilt_ok(const tilt_rec *r) {
+  return r->done && r->status == 0 && r->settled && r->at_rest && r->lost == 0 && isfinite(r->theta_c) &&
+         isfinite(r->theta_r);
+}
+static int repose_ok(const repose_rec *r) {
+  return r->done && r->status == 0 && r->settled && r->at_rest && r->lost == 0 && isfinite(r->theta_r);
+}
+
+/* FNV-1a of the config lines that change results (not threads, output, resume) */
+static unsigned long long config_hash(const char *dump) {
+  unsigned long long h = 1469598103934665603ULL;
+  const char *p = dump;
+  while (*p) {
+    const char *e = strchr(p, '\n');
+    size_t len = e ? (size_t)(e - p) : strlen(p);
+    if (strncmp(p, "run.threads", 11) && strncmp(p, "run.output", 10) && strncmp(p, "calibrate.resume", 16))
+      for (size_t q = 0; q < len; q++) { h ^= (unsigned char)p[q]; h *= 1099511628211ULL; }
+    p += len + (e ? 1 : 0);
+  }
+  return h;
+}
+
+static void mean_sd(const double *v, int n, double *mean, double *sd) {
+  double s = 0.0, s2 = 0.0;
+  for (int k = 0; k < n; k++) s += v[k];
+  *mean = n ? s / n : NAN;
+  for (int k = 0; k < n; k++) s2 += (v[k] - *mean) * (v[k] - *mean);
+  *sd = n > 1 ? sqrt(s2 / (n - 1)) : (n == 1 ? 0.0 : NAN);
+}
+
+/* Read finished jobs from the journal; returns 0, or 1 with msg on a mismatch. */
+static int journal_read(const char *path, unsigned long long hash, int nv, int ns, const double *vols, tilt_rec *tr,
+                        repose_rec *rr, int *nread, char *msg, size_t msglen) {
+  *nread = 0;
+  FILE *f = fopen(path, "r");
+  if (!f) return 0;
+  char line[1024];
+  int lineno = 0;
+  while (fgets(line, sizeof line, f)) {
+    lineno++;
+    if (lineno == 1) {
+      unsigned long long h = 0;
+      if (sscanf(line, "# saren calibrate journal config %llx", &h) != 1 || h != hash) {
+        snprintf(msg, msglen, "%s was written with a different config: delete it or set calibrate.resume=false", path);
+        fclose(f);
+        return 1;
+      }
+      continue;
+    }
+    char kind[16];
+    int iv, k, status, a, b, c, lost, slips;
+    double V, x, y, z, wall;
+    if (sscanf(line, "%15s", kind) != 1) continue;
+    if (strcmp(kind, "tilt") == 0 &&
+        sscanf(line, "tilt %d %d %lg %d %lg %lg %lg %d %d %d %d %d %lg", &iv, &k, &V, &status, &x, &y, &z, &a, &b, &c,
+               &lost, &slips, &wall) == 13 &&
+        iv >= 0 && iv < nv && k >= 0 && k < ns && V == vols[iv]) {
+      tilt_rec *r = &tr[iv * ns + k];
+      *r = (tilt_rec){1, status, a, b, c, lost, slips, x, y, z, wall};
+      (*nread)++;
+    } else if (strcmp(kind, "repose") == 0 &&
+               sscanf(line, "repose %d %d %lg %d %lg %d %d %d %d %lg", &iv, &k, &V, &status, &x, &a, &b, &c, &lost,
+                      &wall) == 10 &&
+               iv >= 0 && iv < nv && k >= 0 && k < ns && V == vols[iv]) {
+      repose_rec *r = &rr[iv * ns + k];
+      *r = (repose_rec){1, status, a, b, c, lost, x, wall};
+      (*nread)++;
+    }
+    /* anything else (a line cut by an interrupted write) is ignored: that job reruns */
+  }
+  fclose(f);
+  return 0;
+}
+
+static double now_seconds(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct table {
+  int nv, ns;
+  double *c, *c_sd, *r, *r_sd, *dc, *dc_sd, *rp, *rp_sd;
+  int *nt, *nr;
+} table;
+
+static void table_build(table *t, int nv, int ns, const tilt_rec *tr, const repose_rec *rr) {
+  t->nv = nv; t->ns = ns;
+  double **arrs[] = {&t->c, &t->c_sd, &t->r, &t->r_sd, &t->dc, &t->dc_sd, &t->rp, &t->rp_sd};
+  for (int q = 0; q < 8; q++) *arrs[q] = malloc((size_t)nv * sizeof(double));
+  t->nt = malloc((size_t)nv * sizeof(int));
+  t->nr = malloc((size_t)nv * sizeof(int));
+  double *a = malloc((size_t)ns * sizeof *a), *b = malloc((size_t)ns * sizeof *b), *d = malloc((size_t)ns * sizeof *d);
+  for (int i = 0; i < nv; i++) {
+    int n = 0;
+    for (int k = 0; k < ns; k++) {
+      const tilt_rec *r = &tr[i * ns + k];
+      if (!tilt_ok(r)) continue;
+      a[n] = r->theta_c; b[n] = r->theta_r; d[n] = r->theta_c - r->theta_r;
+      n++;
+    }
+    t->nt[i] = n;
+    mean_sd(a, n, &t->c[i], &t->c_sd[i]);
+    mean_sd(b, n, &t->r[i], &t->r_sd[i]);
+    mean_sd(d, n, &t->dc[i], &t->dc_sd[i]);
+    n = 0;
+    for (int k = 0; k < ns; k++)
+      if (repose_ok(&rr[i * ns + k])) a[n++] = rr[i * ns + k].theta_r;
+    t->nr[i] = n;
+    mean_sd(a, n, &t->rp[i], &t->rp_sd[i]);
+  }
+  free(a); free(b); free(d);
+}
+
+static void table_free(table *t) {
+  free(t->c); free(t->c_sd); free(t->r); free(t->r_sd); free(t->dc); free(t->dc_sd); free(t->rp); free(t->rp_sd);
+  free(t->nt); free(t->nr);
+}
+
+static saren_status write_output(const cli_args *a, const dem_opts *o, const saren_tilt_def *t, int with_repose,
+                                 const double *vols, const table *tb, const tilt_rec *tr, const repose_rec *rr,
+                                 const char *config_text, double wall, saren_error *err) {
+  const int nv = tb->nv, ns = tb->ns;
+  saren_nc *nc = saren_nc_create(o->output, "Saren calibrate: critical and repose angles against liquid bridge volume",
+                                 a->argc, a->argv, config_text, err);
+  if (!nc) return err->status;
+  saren_status st = SAREN_OK;
+  const char *dv[] = {"volume"}, *dr[] = {"run"}, *dvr[] = {"volume", "run"};
+  signed char fv[] = {0, 1};
+#define TRY(call) do { if ((st = (call)) != SAREN_OK) goto fail; } while (0)
+#define V1(name, units, ln) do { TRY(saren_nc_def_var(nc, name, 'd', 1, dv, units, ln, NULL)); TRY(saren_nc_def_fill(nc, name, NAN)); } while (0)
+#define V2(name, units, ln) do { TRY(saren_nc_def_var(nc, name, 'd', 2, dvr, units, ln, NULL)); TRY(saren_nc_def_fill(nc, name, NAN)); } while (0)
+#define F2(name, ln, meanings) do { TRY(saren_nc_def_var(nc, name, 'b', 2, dvr, NULL, ln, NULL)); \
+    TRY(saren_nc_att_bytes(nc, name, "flag_values", 2, fv)); TRY(saren_nc_att_text(nc, name, "flag_meanings", meanings)); } while (0)
+  TRY(saren_nc_def_dim(nc, "volume", (size_t)nv));
+  TRY(saren_nc_def_dim(nc, "run", (size_t)ns));
+  TRY(saren_nc_def_var(nc, "volume", 'd', 1, dv, "m3", "liquid bridge volume", NULL));
+  TRY(saren_nc_def_var(nc, "run", 'i', 1, dr, "1", "run index", NULL));
+  TRY(saren_nc_def_var(nc, "seed", 'i', 1, dr, "1", "random seed (GSL mt19937), the same for every volume", NULL));
+  V1("theta_c", "degree", "critical angle from the tilt scene (mean over valid runs)");
+  V1("theta_c_sd", "degree", "critical angle spread (sample standard deviation over runs)");
+  V1("theta_r", "degree", "angle of repose from the tilt scene (mean over valid runs)");
+  V1("theta_r_sd", "degree", "tilt angle of repose spread (sample standard deviation over runs)");
+  V1("theta_c_minus_theta_r", "degree", "critical minus repose angle from the tilt scene (mean of per-run differences)");
+  V1("theta_c_minus_theta_r_sd", "degree", "spread of the per-run differences");
+  V1("theta_r_repose", "degree", "angle of repose from the repose (box collapse) scene (mean over valid runs)");
+  V1("theta_r_repose_sd", "degree", "repose-scene angle of repose spread (sample standard deviation)");
+  TRY(saren_nc_def_var(nc, "n_valid", 'i', 1, dv, "1", "valid tilt runs per volume", NULL));
+  TRY(saren_nc_def_var(nc, "n_valid_repose", 'i', 1, dv, "1", "valid repose runs per volume", NULL));
+  V2("theta_c_run", "degree", "critical angle per run (tilt)");
+  V2("theta_r_run", "degree", "angle of repose per run (tilt)");
+  V2("theta_c_bed_run", "degree", "bed inclination at failure per run (tilt)");
+  V2("theta_r_repose_run", "degree", "angle of repose per run (repose scene)");
+  V2("wall_time_run", "s", "wall-clock time per tilt run");
+  V2("wall_time_repose_run", "s", "wall-clock time per repose run");
+  F2("valid_run", "tilt run counted (finished, settled, at rest, no grain lost)", "excluded valid");
+  F2("failed_run", "tilt layer failed below tilt_max", "did_not_fail failed");
+  F2("valid_repose_run", "repose run counted (finished, settled, at rest, no grain lost)", "excluded valid");
+  F2("flowed_repose_run", "repose pile flowed", "did_not_flow flowed");
+  TRY(tilt_write_attributes(nc, o, t));
+  TRY(saren_nc_att_int(nc, NULL, "repose_count", with_repose ? o->def.count : 0));
+  TRY(saren_nc_att_double(nc, NULL, "wall_time", wall));
+  TRY(saren_nc_att_text(nc, NULL, "statistics",
+                        "means and sample standard deviations over valid runs; layers that did not fail count as tilt_max "
+                        "and piles that did not flow as 90 degree, by convention"));
+  TRY(saren_nc_enddef(nc));
+  {
+    size_t m = (size_t)nv * ns;
+    double *d[6];
+    signed char *b[4];
+    int *seed = malloc((size_t)ns * sizeof *seed), *run = malloc((size_t)ns * sizeof *run);
+    for (int q = 0; q < 6; q++) d[q] = malloc(m * sizeof(double));
+    for (int q = 0; q < 4; q++) b[q] = calloc(m, 1);
+    for (int k = 0; k < ns; k++) { seed[k] = o->seed + k; run[k] = k; }
+    for (size_t q = 0; q < m; q++) {
+      const tilt_rec *x = &tr[q];
+      const repose_rec *y = &rr[q];
+      d[0][q] = x->done && x->status == 0 ? x->theta_c : NAN;
+      d[1][q] = x->done && x->status == 0 ? x->theta_r : NAN;
+      d[2][q] = x->done && x->status == 0 ? x->theta_c_bed : NAN;
+      d[3][q] = y->done && y->status == 0 ? y->theta_r : NAN;
+      d[4][q] = x->done ? x->wall : NAN;
+      d[5][q] = y->done ? y->wall : NAN;
+      b[0][q] = (signed char)tilt_ok(x); b[1][q] = (signed char)x->failed;
+      b[2][q] = (signed char)repose_ok(y); b[3][q] = (signed char)y->flowed;
+    }
+    const char *n2[] = {"theta_c_run", "theta_r_run", "theta_c_bed_run", "theta_r_repose_run", "wall_time_run", "wall_time_repose_run"};
+    const char *nb[] = {"valid_run", "failed_run", "valid_repose_run", "flowed_repose_run"};
+    if (!(st = saren_nc_put_double(nc, "volume", vols)) && !(st = saren_nc_put_int(nc, "run", run)) &&
+        !(st = saren_nc_put_int(nc, "seed", seed)) && !(st = saren_nc_put_double(nc, "theta_c", tb->c)) &&
+        !(st = saren_nc_put_double(nc, "theta_c_sd", tb->c_sd)) && !(st = saren_nc_put_double(nc, "theta_r", tb->r)) &&
+        !(st = saren_nc_put_double(nc, "theta_r_sd", tb->r_sd)) &&
+        !(st = saren_nc_put_double(nc, "theta_c_minus_theta_r", tb->dc)) &&
+        !(st = saren_nc_put_double(nc, "theta_c_minus_theta_r_sd", tb->dc_sd)) &&
+        !(st = saren_nc_put_double(nc, "theta_r_repose", tb->rp)) &&
+        !(st = saren_nc_put_double(nc, "theta_r_repose_sd", tb->rp_sd)) && !(st = saren_nc_put_int(nc, "n_valid", tb->nt)) &&
+        !(st = saren_nc_put_int(nc, "n_valid_repose", tb->nr))) {
+      for (int q = 0; q < 6 && !st; q++) st = saren_nc_put_double(nc, n2[q], d[q]);
+      for (int q = 0; q < 4 && !st; q++) st = saren_nc_put_byte(nc, nb[q], b[q]);
+    }
+    for (int q = 0; q < 6; q++) free(d[q]);
+    for (int q = 0; q < 4; q++) free(b[q]);
+    free(seed); free(run);
+    if (st) goto fail;
+  }
+#undef TRY
+#undef V1
+#undef V2
+#undef F2
+  return saren_nc_close(nc, 1, err);
+fail:
+  saren_fail(err, st, "%s", saren_nc_error(nc));
+  saren_nc_close(nc, 0, NULL);
+  return st;
+}
 
 int cmd_calibrate(const cli_args *a) {
-  if (a->help) { printf("usage: saren calibrate CONFIG [section.key=value ...]\n\nnot implemented yet\n"); return 0; }
-  return cli_error(a, "not implemented yet");
+  dem_opts o;
+  saren_tilt_def t = saren_default_tilt_def();
+  saren_key keys[TILT_MAX_KEYS + 4];
+  saren_list vols = {0};
+  vols.n = (int)(sizeof DEFAULT_VOLUMES / sizeof DEFAULT_VOLUMES[0]);
+  memcpy(vols.v, DEFAULT_VOLUMES, sizeof DEFAULT_VOLUMES);
+  int with_repose = 1, resume = 1;
+  int nk = dem_keys(&o, keys, "runs/out/calibrate.nc");
+  nk = tilt_drop_key(keys, nk, "bridge.volume"); /* swept: calibrate.volumes */
+  nk = tilt_keys(&t, keys, nk);
+  keys[nk++] = (saren_key){"calibrate.volumes", SAREN_KEY_LIST, &vols, 0, 1e-9, NULL, "m3",
+                           "bridge volumes, strictly increasing (default: 0 and 7 log-spaced over 1e-19..1e-17, paper Fig. 2)", 0};
+  keys[nk++] = (saren_key){"calibrate.repose", SAREN_KEY_BOOL, &with_repose, 0, 0, NULL, "",
+                           "also run the repose scene (grains.count grains) at every volume and seed", 0};
+  keys[nk++] = (saren_key){"calibrate.resume", SAREN_KEY_BOOL, &resume, 0, 0, NULL, "",
+                           "skip jobs already in <run.output>.journal (same config); false starts the journal afresh", 0};
+  if (a->help) {
+    cli_help(a, SYNOPSIS, DESCRIPTION, keys, nk);
+    return 0;
+  }
+  if (cli_load(a, keys, nk)) return 1;
+  o.def.world.bridge_volume = 0.0;
+  dem_apply(&o);
+  tilt_apply(&o, &t);
+  saren_error err = {0};
+  char msg[1400];
+  if (vols.n < 1) return cli_error(a, "key 'calibrate.volumes': needs at least one volume");
+  for (int i = 0; i < vols.n; i++) {
+    if (i > 0 && !(vols.v[i] > vols.v[i - 1])) {
+      snprintf(msg, sizeof msg, "key 'calibrate.volumes': %g after %g: volumes must be strictly increasing", vols.v[i], vols.v[i - 1]);
+      return cli_error(a, msg);
+    }
+    saren_tilt_def ti = t;
+    ti.world.bridge_volume = vols.v[i];
+    if (saren_tilt_check(&ti, &err) != SAREN_OK) {
+      snprintf(msg, sizeof msg, "calibrate.volumes[%d] = %g: %s", i, vols.v[i], err.msg);
+      return cli_error(a, msg);
+    }
+  }
+  if (with_repose && o.def.count < 1) return cli_error(a, "key 'grains.count': must be >= 1");
+  if (cli_ensure_parent_dir(o.output, msg, sizeof msg)) return cli_error(a, msg);
+  char *config_text = saren_config_dump(keys, nk);
+  if (!config_text) return cli_error(a, "out of memory");
+  const unsigned long long hash = config_hash(config_text);
+  const int nv = vols.n, ns = o.seeds;
+  tilt_rec *tr = calloc((size_t)nv * ns, sizeof *tr);
+  repose_rec *rr = calloc((size_t)nv * ns, sizeof *rr);
+  job *jobs = calloc((size_t)nv * ns * 2, sizeof *jobs);
+  if (!tr || !rr || !jobs) return cli_error(a, "out of memory");
+  char journal[SAREN_STR_MAX + 16];
+  snprintf(journal, sizeof journal, "%s.journal", o.output);
+  int nread = 0;
+  if (resume && journal_read(journal, hash, nv, ns, vols.v, tr, rr, &nread, msg, sizeof msg)) {
+    free(tr); free(rr); free(jobs); free(config_text);
+    return cli_error(a, msg);
+  }
+  FILE *jf = fopen(journal, nread > 0 ? "a" : "w");
+  if (!jf) {
+    snprintf(msg, sizeof msg, "%s: cannot write the journal", journal);
+    free(tr); free(rr); free(jobs); free(config_text);
+    return cli_error(a, msg);
+  }
+  if (nread == 0) { fprintf(jf, "# saren calibrate journal config %llx\n", hash); fflush(jf); }
+  /* jobs not yet done; wet (slower) first so the tail of the run stays busy */
+  int nj = 0;
+  for (int i = nv - 1; i >= 0; i--)
+    for (int k = 0; k < ns; k++) {
+      if (!tr[i * ns + k].done) jobs[nj++] = (job){0, i, k};
+      if (with_repose && !rr[i * ns + k].done) jobs[nj++] = (job){1, i, k};
+    }
+  int threads = o.threads > 0 ? o.threads : cli_ncores();
+  if (threads > nj) threads = nj > 0 ? nj : 1;
+  printf("saren calibrate: %d volumes x %d seeds (tilt%s): %d jobs to run, %d from %s; %d threads; layer %g x %g d, "
+         "d = %g +- %g um, g = %g m/s^2, k = %g N/m\n",
+         nv, ns, with_repose ? " + repose" : "", nj, nread, journal, threads, t.thickness, t.length,
+         t.mean_diameter * 1e6, t.diameter_spread * 1e6, o.gravity, t.world.k);
+  fflush(stdout);
+  const double t0 = now_seconds();
+  int done = 0;
+  if (cli_is_tty() && nj) cli_progress("calibrate", 0, nj, "");
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (int q = 0; q < nj; q++) {
+    const job jb = jobs[q];
+    const double V = vols.v[jb.iv];
+    const unsigned long seed = (unsigned long)o.seed + (unsigned long)jb.k;
+    saren_error e = {0};
+    char line[512];
+    if (jb.kind == 0) {
+      saren_tilt_def d = t;
+      d.world.bridge_volume = V;
+      d.seed = seed;
+      d.keep_grains = 0;
+      saren_tilt_result r;
+      saren_status s = saren_tilt_run(&d, &r, &e);
+      tilt_rec *x = &tr[jb.iv * ns + jb.k];
+      *x = (tilt_rec){1, (int)s, r.failed, r.at_rest, r.settled, r.lost, r.slips, r.theta_c, r.theta_r, r.theta_c_bed, r.wall_time};
+      snprintf(line, sizeof line, "tilt %d %d %.17g %d %.17g %.17g %.17g %d %d %d %d %d %.6g\n", jb.iv, jb.k, V, (int)s,
+               r.theta_c, r.theta_r, r.theta_c_bed, r.failed, r.at_rest, r.settled, r.lost, r.slips, r.wall_time);
+      saren_tilt_result_free(&r);
+    } else {
+      saren_repose_def d = o.def;
+      d.world.bridge_volume = V;
+      d.seed = seed;
+      d.keep_grains = 0;
+      saren_repose_result r;
+      saren_status s = saren_repose_run(&d, &r, &e);
+      repose_rec *y = &rr[jb.iv * ns + jb.k];
+      *y = (repose_rec){1, (int)s, r.flowed, r.at_rest, r.settled, r.lost, r.theta_r, r.wall_time};
+      snprintf(line, sizeof line, "repose %d %d %.17g %d %.17g %d %d %d %d %.6g\n", jb.iv, jb.k, V, (int)s, r.theta_r,
+               r.flowed, r.at_rest, r.settled, r.lost, r.wall_time);
+      saren_repose_result_free(&r);
+    }
+#pragma omp critical
+    {
+      fputs(line, jf);
+      fflush(jf);
+      done++;
+      if (cli_is_tty()) cli_progress_end();
+      if (jb.kind == 0) {
+        const tilt_rec *x = &tr[jb.iv * ns + jb.k];
+        if (x->status) printf("V = %-9.4g seed %lu tilt:   FAILED: %s\n", V, seed, e.msg);
+        else printf("V = %-9.4g seed %lu tilt:   theta_c = %6.2f, theta_r = %6.2f deg%s%s (%.0f s)\n", V, seed, x->theta_c,
+                    x->theta_r, x->failed ? "" : " did not fail", tilt_ok(x) ? "" : " EXCLUDED", x->wall);
+      } else {
+        const repose_rec *y = &rr[jb.iv * ns + jb.k];
+        if (y->status) printf("V = %-9.4g seed %lu repose: FAILED: %s\n", V, seed, e.msg);
+        else printf("V = %-9.4g seed %lu repose: theta_r = %6.2f deg%s%s (%.0f s)\n", V, seed, y->theta_r,
+                    y->flowed ? "" : " did not flow", repose_ok(y) ? "" : " EXCLUDED", y->wall);
+      }
+      fflush(stdout);
+      if (cli_is_tty()) {
+        char extra[96];
+        double el = now_seconds() - t0;
+        snprintf(extra, sizeof extra, "(%d/%d jobs, %.0f s, ~%.0f s left)", done, nj, el, el / done * (nj - done));
+        cli_progress("calibrate", done, nj, extra);
+      }
+    }
+  }
+  if (cli_is_tty()) cli_progress_end();
+  fclose(jf);
+  table tb;
+  table_build(&tb, nv, ns, tr, rr);
+  printf("\n%-10s %16s %16s %16s %16s %8s\n", "V [m^3]", "theta_c [deg]", "theta_r [deg]", "th_c-th_r [deg]",
+         "repose th_r", "valid");
+  int nfail = 0;
+  for (int i = 0; i < nv; i++) {
+    printf("%-10.4g %7.2f +- %5.2f %7.2f +- %5.2f %7.2f +- %5.2f %7.2f +- %5.2f %3d/%-3d %d/%d\n", vols.v[i], tb.c[i],
+           tb.c_sd[i], tb.r[i], tb.r_sd[i], tb.dc[i], tb.dc_sd[i], tb.rp[i], tb.rp_sd[i], tb.nt[i], ns, tb.nr[i],
+           with_repose ? ns : 0);
+    for (int k = 0; k < ns; k++) nfail += tr[i * ns + k].status != 0 || (with_repose && rr[i * ns + k].status != 0);
+  }
+  int rc = 0;
+  if (write_output(a, &o, &t, with_repose, vols.v, &tb, tr, rr, config_text, now_seconds() - t0, &err) != SAREN_OK)
+    rc = cli_error(a, err.msg);
+  else
+    printf("wrote %s (journal %s)\n", o.output, journal);
+  if (nfail && rc == 0) {
+    snprintf(msg, sizeof msg, "%d jobs failed (see above)", nfail);
+    rc = cli_error(a, msg);
+  }
+  table_free(&tb);
+  free(tr); free(rr); free(jobs); free(config_text);
+  return rc;
 }

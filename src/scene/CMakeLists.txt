@@ -1,1 +1,1 @@
-target_sources(saren PRIVATE repose.c)
+target_sources(saren PRIVATE repose.c tilt.c)

@@ -1,0 +1,347 @@
+/* Tilting box: critical angle theta_c and repose angle theta_r of a layer on a
+ * rough bed of glued grains (see saren/scene.h for the scene and the
+ * definitions of theta_c and theta_r). */
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "saren/contact.h"
+#include "saren/scene.h"
+
+/* advance this many steps between tilt updates and failure / rest checks */
+#define TILT_CHECK_STEPS 200
+/* the surface fit leaves out bins within this many d_max of an end wall */
+#define TILT_WALL_MARGIN 2.0
+/* ... and bins where the deposit is thinner than this many d_mean over the bed */
+#define TILT_MIN_DEPOSIT 1.5
+/* fewer surface bins than this: theta_r unmeasurable (NaN) */
+#define TILT_MIN_BINS 5
+
+#define DEG (180.0 / SAREN_PI)
+
+saren_tilt_def saren_default_tilt_def(void) {
+  saren_tilt_def d;
+  memset(&d, 0, sizeof d);
+  d.world = saren_default_world_def();
+  d.mean_diameter = 250e-6;
+  d.diameter_spread = 50e-6;
+  d.cell_size = 2.0;
+  d.thickness = 6.0;
+  d.length = 40.0;
+  d.tilt_start = 0.0;
+  d.tilt_rate = 0.4;
+  d.tilt_max = 90.0;
+  d.fail_displacement = 0.2;
+  d.trigger_speed = 0.005;
+  d.rest_speed = 0.01;
+  d.rest_time = 5.0;
+  d.settle_time_max = 5.0;
+  d.flow_time_max = 5.0;
+  d.seed = 1;
+  return d;
+}
+
+static double wall_seconds(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void set_tilt(saren_world *w, double g, double theta_deg) {
+  double th = theta_deg / DEG;
+  saren_world_set_gravity(w, g * sin(th), -g * cos(th));
+}
+
+/* Step until the largest speed stays below v_rest for `hold` seconds, or t_max. */
+static saren_status run_to_rest(saren_world *w, const saren_tilt_def *d, int phase, double t_max, double v_rest,
+                                double hold, int *at_rest, double *elapsed, saren_error *err) {
+  const double t0 = saren_world_get_stats(w).time;
+  double still = 0.0;
+  long chunks = 0;
+  *at_rest = 0;
+  for (;;) {
+    saren_status st = saren_world_step(w, TILT_CHECK_STEPS, err);
+    if (st) return st;
+    saren_world_stats s = saren_world_get_stats(w);
+    if (s.max_speed < v_rest) still += TILT_CHECK_STEPS * s.dt;
+    else still = 0.0;
+    if (still >= hold) { *at_rest = 1; break; }
+    if (s.time - t0 >= t_max) break;
+    if (d->progress && (++chunks % 50) == 0) d->progress(d->progress_user, phase, s.time - t0);
+  }
+  *elapsed = saren_world_get_stats(w).time - t0;
+  return SAREN_OK;
+}
+
+/* Mean downslope (x) displacement of the mobile grains from x_start (by id). */
+static double mean_displacement(const saren_grains *g, const double *x_start) {
+  double sum = 0.0;
+  int n = 0;
+  for (int i = 0; i < g->n; i++) {
+    if (g->fixed[i]) continue;
+    sum += g->x[i] - x_start[g->id[i]];
+    n++;
+  }
+  return n ? sum / n : 0.0;
+}
+
+/* Free surface: highest mobile grain centre per bin of width `bin` in
+ * [x0, x1]; bins whose surface grain's top is less than min_dep above
+ * bed_top are left out. Least-squares line y = a + b x. Returns the number of
+ * bins used; *mean_h is the mean surface top height above bed_top. */
+static int surface_fit(const saren_grains *g, double x0, double x1, double bin, double bed_top, double min_dep,
+                       double *slope, double *rms, double *mean_h) {
+  int nb = (int)floor((x1 - x0) / bin);
+  if (nb < 1) return 0;
+  double *top = malloc((size_t)nb * sizeof *top), *topr = malloc((size_t)nb * sizeof *topr);
+  if (!top || !topr) { free(top); free(topr); return 0; }
+  for (int b = 0; b < nb; b++) top[b] = -INFINITY, topr[b] = 0.0;
+  for (int i = 0; i < g->n; i++) {
+    if (g->fixed[i]) continue;
+    int b = (int)floor((g->x[i] - x0) / bin);
+    if (b < 0 || b >= nb) continue;
+    if (g->y[i] > top[b]) { top[b] = g->y[i]; topr[b] = g->r[i]; }
+  }
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, sh = 0;
+  int n = 0;
+  for (int b = 0; b < nb; b++) {
+    if (!(top[b] + topr[b] - bed_top >= min_dep)) continue;
+    double x = x0 + (b + 0.5) * bin, y = top[b];
+    sx += x; sy += y; sxx += x * x; sxy += x * y; sh += top[b] + topr[b] - bed_top;
+    n++;
+  }
+  *slope = NAN; *rms = NAN; *mean_h = n ? sh / n : 0.0;
+  if (n >= 2) {
+    double den = n * sxx - sx * sx;
+    double b_ = (n * sxy - sx * sy) / den, a_ = (sy - b_ * sx) / n, r2 = 0.0;
+    for (int b = 0; b < nb; b++) {
+      if (!(top[b] + topr[b] - bed_top >= min_dep)) continue;
+      double x = x0 + (b + 0.5) * bin, e = top[b] - (a_ + b_ * x);
+      r2 += e * e;
+    }
+    *slope = b_;
+    *rms = sqrt(r2 / n);
+  }
+  free(top); free(topr);
+  return n;
+}
+
+saren_status saren_tilt_check(const saren_tilt_def *d, saren_error *err) {
+  if (!(d->mean_diameter > 0.0)) return saren_fail(err, SAREN_EINVAL, "grains.mean_diameter must be > 0");
+  if (d->diameter_spread < 0.0 || d->diameter_spread >= d->mean_diameter)
+    return saren_fail(err, SAREN_EINVAL, "grains.diameter_spread = %g m must be in [0, mean_diameter)", d->diameter_spread);
+  if (!(d->cell_size >= 1.0)) return saren_fail(err, SAREN_EINVAL, "prep.cell_size = %g must be >= 1 (d_max)", d->cell_size);
+  if (!(d->thickness >= 1.0)) return saren_fail(err, SAREN_EINVAL, "tilt.thickness = %g must be >= 1 grain", d->thickness);
+  const double dmean = d->mean_diameter, dmax = dmean + d->diameter_spread;
+  const double L = d->length * dmean;
+  /* the surface fit needs TILT_MIN_BINS bins of d_max between the wall margins */
+  if (!(L >= (2.0 * TILT_WALL_MARGIN + TILT_MIN_BINS) * dmax && L >= d->cell_size * dmax))
+    return saren_fail(err, SAREN_EINVAL, "tilt.length = %g d_mean is too short: need >= %.1f d_mean for the surface fit",
+                      d->length, (2.0 * TILT_WALL_MARGIN + TILT_MIN_BINS) * dmax / dmean);
+  if (!(d->tilt_start >= 0.0 && d->tilt_start < 90.0))
+    return saren_fail(err, SAREN_EINVAL, "tilt.start = %g deg must be in [0, 90)", d->tilt_start);
+  if (!(d->tilt_max > d->tilt_start && d->tilt_max <= 90.0))
+    return saren_fail(err, SAREN_EINVAL, "tilt.max = %g deg must be in (tilt.start, 90]", d->tilt_max);
+  if (!(d->tilt_rate > 0.0) || !isfinite(d->tilt_rate))
+    return saren_fail(err, SAREN_EINVAL, "tilt.rate = %g must be > 0", d->tilt_rate);
+  if (!(d->fail_displacement > 0.0)) return saren_fail(err, SAREN_EINVAL, "tilt.fail_displacement must be > 0");
+  if (!(d->trigger_speed > 0.0)) return saren_fail(err, SAREN_EINVAL, "tilt.trigger_speed must be > 0");
+  const double g = hypot(d->world.gravity_x, d->world.gravity_y);
+  if (!(g > 0.0) || !isfinite(g)) return saren_fail(err, SAREN_EINVAL, "world.gravity must be > 0");
+  const double V = d->world.bridge_volume;
+  if (!(V >= 0.0) || !isfinite(V)) return saren_fail(err, SAREN_EINVAL, "bridge.volume = %g m^3 must be finite and >= 0", V);
+  if (V > 0.0) {
+    saren_error e2 = {0};
+    if (saren_bridge_check(V, 0.5 * (dmean - d->diameter_spread), &e2))
+      return saren_fail(err, e2.status, "bridge.volume: %s", e2.msg);
+  }
+  return SAREN_OK;
+}
+
+saren_status saren_tilt_run(const saren_tilt_def *d, saren_tilt_result *res, saren_error *err) {
+  memset(res, 0, sizeof *res);
+  res->theta_c = res->theta_r = res->theta_c_bed = res->surface_tilt0 = res->surface_tilt_c = NAN;
+  const double t_start = wall_seconds();
+  saren_status st0 = saren_tilt_check(d, err);
+  if (st0) return st0;
+  const double dmean = d->mean_diameter, dmax = dmean + d->diameter_spread;
+  const double L = d->length * dmean;
+  const double g = hypot(d->world.gravity_x, d->world.gravity_y);
+  const double tau = sqrt(dmean / g);           /* time scale sqrt(d/g) [s] */
+  const double v_rest = d->rest_speed * sqrt(g * dmean), hold = d->rest_time * tau;
+  const double rate = d->tilt_rate / tau;       /* [deg/s] */
+  const int count = (int)lround(d->thickness * d->length);
+  const double cell = d->cell_size * dmax;
+  const int per_row = (int)floor(L / cell + 1e-9);
+  const double cell_w = L / per_row; /* cells span the whole bed (no empty strip at the right wall) */
+  const int rows = (count + per_row - 1) / per_row;
+  const int bed_cap = (int)ceil(L / (dmean - d->diameter_spread)) + 2;
+
+  saren_world_def wdef = d->world;
+  if (wdef.slow_speed <= 0.0) wdef.slow_speed = v_rest;
+  wdef.sleep_speed = d->sleep_speed * sqrt(g * dmean);
+  wdef.sleep_time = d->sleep_time * tau;
+  saren_world *w = saren_world_create(&wdef, bed_cap + count, err);
+  if (!w) return err ? err->status : SAREN_ENOMEM;
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  double *bx = malloc((size_t)bed_cap * sizeof *bx), *br = malloc((size_t)bed_cap * sizeof *br);
+  double *x_start = malloc((size_t)(bed_cap + count) * sizeof *x_start);
+  double *y_start = malloc((size_t)(bed_cap + count) * sizeof *y_start);
+  saren_status st = SAREN_OK;
+  if (!rng || !bx || !br || !x_start || !y_start) { st = saren_fail(err, SAREN_ENOMEM, "out of memory"); goto done; }
+  gsl_rng_set(rng, d->seed);
+
+  /* bed: touching glued grains from wall to wall, the leftover length shared
+   * out as equal gaps (each < d_max / n_bed, far too small for a grain) */
+  int nb = 0;
+  double used = 0.0;
+  for (;;) {
+    double r = 0.5 * (dmean + d->diameter_spread * (2.0 * gsl_rng_uniform(rng) - 1.0));
+    if (used + 2.0 * r > L || nb >= bed_cap) break;
+    br[nb++] = r;
+    used += 2.0 * r;
+  }
+  double gap = nb > 1 ? (L - used) / (nb - 1) : 0.0, xpos = 0.0, bed_top = 0.0, bed_top_max = 0.0;
+  for (int k = 0; k < nb; k++) {
+    bx[k] = xpos + br[k];
+    xpos += 2.0 * br[k] + gap;
+    saren_world_add_grain(w, bx[k], br[k], br[k], 1);
+    bed_top += 2.0 * br[k];
+    if (2.0 * br[k] > bed_top_max) bed_top_max = 2.0 * br[k];
+  }
+  bed_top /= nb;
+  res->n_bed = nb;
+  /* layer: one grain per cell at a random position, rows stacked upwards */
+  const double y0 = bed_top_max + 0.1 * dmax;
+  for (int k = 0; k < count; k++) {
+    double r = 0.5 * (dmean + d->diameter_spread * (2.0 * gsl_rng_uniform(rng) - 1.0));
+    int row = k / per_row, col = k % per_row;
+    double cx = col * cell_w, cy = y0 + row * cell;
+    double x = cx + r + (cell_w - 2.0 * r) * gsl_rng_uniform(rng);
+    double y = cy + r + (cell - 2.0 * r) * gsl_rng_uniform(rng);
+    saren_world_add_grain(w, x, y, r, 0);
+  }
+  res->n_mobile = count;
+  const double top = y0 + rows * cell + 10.0 * dmax;
+  saren_world_add_wall(w, 0.0, 0.0, L, 0.0); /* floor under the bed (a guard: the bed covers it) */
+  saren_world_add_wall(w, 0.0, 0.0, 0.0, top);
+  saren_world_add_wall(w, L, 0.0, L, top);
+  /* any grain leaving the box is lost (there is no edge to fall over) */
+  saren_world_set_domain(w, -2.0 * dmax, L + 2.0 * dmax, -dmax, top + 50.0 * dmax, INFINITY, -INFINITY);
+
+  set_tilt(w, g, d->tilt_start);
+  if ((st = saren_world_prepare(w, err))) goto done;
+  double elapsed;
+  if ((st = run_to_rest(w, d, 0, d->settle_time_max, v_rest, hold, &res->settled, &elapsed, err))) goto done;
+  res->settle_time = elapsed;
+
+  saren_grains gr = saren_world_grains(w);
+  for (int i = 0; i < gr.n; i++) { x_start[gr.id[i]] = gr.x[i]; y_start[gr.id[i]] = gr.y[i]; }
+  const double fx0 = TILT_WALL_MARGIN * dmax, fx1 = L - TILT_WALL_MARGIN * dmax;
+  double slope, rms, mean_h;
+  surface_fit(&gr, fx0, fx1, dmax, bed_top, TILT_MIN_DEPOSIT * dmean, &slope, &rms, &mean_h);
+  res->surface_tilt0 = atan(slope) * DEG;
+  res->layer_thickness = mean_h / dmean;
+
+  /* ramp, with a hold at each slip (see saren/scene.h) */
+  saren_world_reset_max_overlap(w);
+  double theta = d->tilt_start;
+  const double t_tilt0 = saren_world_get_stats(w).time;
+  const double v_trig = d->trigger_speed * sqrt(g * dmean), d_fail = d->fail_displacement * dmean;
+  double disp_prev = 0.0, hold_time = 0.0;
+  long chunks = 0;
+  for (;;) {
+    if ((st = saren_world_step(w, TILT_CHECK_STEPS, err))) goto done;
+    saren_world_stats s = saren_world_get_stats(w);
+    gr = saren_world_grains(w);
+    const double chunk_t = TILT_CHECK_STEPS * s.dt;
+    double disp = mean_displacement(&gr, x_start);
+    if ((disp - disp_prev) / chunk_t > v_trig) {
+      /* a slip: hold the inclination; it is the failure if the layer moves
+       * d_fail (mean, from the chunk before the trigger) before it stops */
+      const double disp0 = disp_prev, th0 = s.time;
+      surface_fit(&gr, fx0, fx1, dmax, bed_top, TILT_MIN_DEPOSIT * dmean, &slope, &rms, &mean_h);
+      const double slope_trig = slope;
+      double still = 0.0;
+      int stopped = 0;
+      for (;;) {
+        if ((st = saren_world_step(w, TILT_CHECK_STEPS, err))) goto done;
+        s = saren_world_get_stats(w);
+        gr = saren_world_grains(w);
+        disp = mean_displacement(&gr, x_start);
+        if (disp - disp0 >= d_fail) { res->failed = 1; res->surface_tilt_c = atan(slope_trig) * DEG; break; }
+        if (s.max_speed < v_rest) still += chunk_t;
+        else still = 0.0;
+        if (still >= hold) { stopped = 1; break; }
+        if (s.time - th0 >= d->flow_time_max) { res->failed = 1; res->surface_tilt_c = atan(slope_trig) * DEG; break; }
+        if (d->progress && (++chunks % 50) == 0) d->progress(d->progress_user, 1, theta);
+      }
+      hold_time += s.time - th0;
+      if (res->failed) break;
+      if (stopped) res->slips++;
+    }
+    disp_prev = disp;
+    if (theta >= d->tilt_max) break;
+    theta += rate * chunk_t;
+    if (theta > d->tilt_max) theta = d->tilt_max;
+    set_tilt(w, g, theta);
+    if (d->progress && (++chunks % 50) == 0) d->progress(d->progress_user, 1, theta);
+  }
+  res->tilt_time = saren_world_get_stats(w).time - t_tilt0;
+  res->hold_time = hold_time;
+  res->theta_c_bed = theta;
+  res->theta_c = res->failed ? theta - res->surface_tilt_c : theta;
+  if (res->failed) {
+    /* keep theta_c while the avalanche runs out */
+    if ((st = run_to_rest(w, d, 2, d->flow_time_max, v_rest, hold, &res->at_rest, &elapsed, err))) goto done;
+    res->flow_time = elapsed;
+    gr = saren_world_grains(w);
+    res->surface_bins = surface_fit(&gr, fx0, fx1, dmax, bed_top, TILT_MIN_DEPOSIT * dmean, &slope, &rms, &mean_h);
+    res->fit_rms = rms;
+    res->theta_r = res->surface_bins >= TILT_MIN_BINS ? theta - atan(slope) * DEG : NAN;
+  } else {
+    res->at_rest = 1; /* it never slipped by d_fail */
+    res->theta_r = d->tilt_max;
+  }
+
+  gr = saren_world_grains(w);
+  saren_world_stats s = saren_world_get_stats(w);
+  res->disp_final = mean_displacement(&gr, x_start) / dmean;
+  for (int i = 0; i < gr.n; i++) {
+    if (!gr.fixed[i]) continue;
+    double m = hypot(gr.x[i] - x_start[gr.id[i]], gr.y[i] - y_start[gr.id[i]]);
+    if (m > res->bed_max_move) res->bed_max_move = m;
+  }
+  res->lost = s.lost + s.removed_edge;
+  res->max_overlap = s.max_overlap;
+  res->dt = s.dt;
+  res->t_c = s.t_c;
+  res->steps = s.steps;
+  res->particle_steps = s.particle_steps;
+  if (d->keep_grains) {
+    res->n_final = gr.n;
+    res->x = malloc((size_t)gr.n * sizeof *res->x);
+    res->y = malloc((size_t)gr.n * sizeof *res->y);
+    res->r = malloc((size_t)gr.n * sizeof *res->r);
+    res->fixed = malloc((size_t)gr.n);
+    if (!res->x || !res->y || !res->r || !res->fixed) { st = saren_fail(err, SAREN_ENOMEM, "out of memory"); goto done; }
+    memcpy(res->x, gr.x, (size_t)gr.n * sizeof *res->x);
+    memcpy(res->y, gr.y, (size_t)gr.n * sizeof *res->y);
+    memcpy(res->r, gr.r, (size_t)gr.n * sizeof *res->r);
+    memcpy(res->fixed, gr.fixed, (size_t)gr.n);
+  }
+done:
+  saren_world_destroy(w);
+  if (rng) gsl_rng_free(rng);
+  free(bx); free(br); free(x_start); free(y_start);
+  res->wall_time = wall_seconds() - t_start;
+  return st;
+}
+
+void saren_tilt_result_free(saren_tilt_result *res) {
+  free(res->x); free(res->y); free(res->r); free(res->fixed);
+  res->x = res->y = res->r = NULL;
+  res->fixed = NULL;
+}
