@@ -267,27 +267,34 @@ int bench_repose(const cli_args *a) {
   dem_apply(&o);
   o.def.seed = (unsigned long)o.seed;
   double *rate = calloc((size_t)repeats, sizeof *rate), *eff = calloc((size_t)repeats, sizeof *eff);
+  double *cpu = calloc((size_t)repeats, sizeof *cpu);
   printf("bench repose: %d grains, k = %g N/m, dt = t_c/%g, V = %g m^3, sleep.speed = %g, %d repetitions, 1 thread\n",
          o.def.count, o.def.world.k, o.tc_per_dt, o.def.world.bridge_volume, o.def.sleep_speed, repeats);
   for (int k = 0; k < repeats; k++) {
     saren_repose_result res;
     saren_error err = {0};
-    if (saren_repose_run(&o.def, &res, &err) != SAREN_OK) { free(rate); free(eff); return cli_error(a, err.msg); }
+    if (saren_repose_run(&o.def, &res, &err) != SAREN_OK) { free(rate); free(eff); free(cpu); return cli_error(a, err.msg); }
     rate[k] = (double)res.particle_steps / res.wall_time;
     eff[k] = ((double)res.particle_steps + (double)res.sleeping_steps) / res.wall_time;
-    printf("repetition %d: theta_r %.2f deg, %ld steps, %ld particle-steps (+%ld slept) in %.3f s = %.4g per s "
-           "(effective %.4g per s)\n",
-           k + 1, res.theta_r, res.steps, res.particle_steps, res.sleeping_steps, res.wall_time, rate[k], eff[k]);
+    cpu[k] = (double)res.particle_steps / res.cpu_time;
+    printf("repetition %d: theta_r %.2f deg, %ld steps, %ld particle-steps (+%ld slept) in %.3f s wall, %.3f s CPU = "
+           "%.4g per wall s, %.4g per CPU s (effective %.4g per wall s)\n",
+           k + 1, res.theta_r, res.steps, res.particle_steps, res.sleeping_steps, res.wall_time, res.cpu_time, rate[k],
+           cpu[k], eff[k]);
     fflush(stdout);
     saren_repose_result_free(&res);
   }
   qsort(rate, (size_t)repeats, sizeof *rate, cmp_double);
   qsort(eff, (size_t)repeats, sizeof *eff, cmp_double);
+  qsort(cpu, (size_t)repeats, sizeof *cpu, cmp_double);
+  double medc = repeats % 2 ? cpu[repeats / 2] : 0.5 * (cpu[repeats / 2 - 1] + cpu[repeats / 2]);
   double med = repeats % 2 ? rate[repeats / 2] : 0.5 * (rate[repeats / 2 - 1] + rate[repeats / 2]);
   double mede = repeats % 2 ? eff[repeats / 2] : 0.5 * (eff[repeats / 2 - 1] + eff[repeats / 2]);
   printf("effective_particle_steps_per_s=%.6g\n", mede);
+  printf("cpu_particle_steps_per_s=%.6g\n", medc);
   printf("particle_steps_per_s=%.6g\n", med);
   free(rate);
   free(eff);
+  free(cpu);
   return 0;
 }
