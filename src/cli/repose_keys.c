@@ -7,12 +7,19 @@
 #define DEFAULT_K 10.0          /* N/m */
 #define DEFAULT_TC_PER_DT 50.0  /* design §1: dt ~ t_c/50 */
 #define DEFAULT_CELL 2.0        /* paper §3.3: one grain per 2 d_max cell */
+/* Sleeping during the fall: grains slower than 0.01 sqrt(g d) (the at-rest
+ * speed) for sqrt(d/g) sleep; theta_r unchanged within the seed spread
+ * (tests/dem/test_sleep.sh, docs/performance.md). */
+#define DEFAULT_SLEEP_SPEED 0.01
+#define DEFAULT_SLEEP_TIME 1.0
 
 int dem_keys(dem_opts *o, saren_key *keys, const char *default_output) {
   memset(o, 0, sizeof *o);
   o->def = saren_default_repose_def();
   o->def.world.k = DEFAULT_K;
   o->def.cell_size = DEFAULT_CELL;
+  o->def.sleep_speed = DEFAULT_SLEEP_SPEED;
+  o->def.sleep_time = DEFAULT_SLEEP_TIME;
   o->gravity = -o->def.world.gravity_y;
   o->tc_per_dt = DEFAULT_TC_PER_DT;
   o->seeds = 5;

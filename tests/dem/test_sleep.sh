@@ -10,7 +10,7 @@ trap 'rm -rf "$tmp"' EXIT
 pass=0 fail=0
 for V in 0 2e-19; do
   common="grains.count=300 run.seeds=4 bridge.volume=$V"
-  "$saren" repose $common run.output="$tmp/a.nc" > "$tmp/a.log" 2>&1
+  "$saren" repose $common sleep.speed=0 run.output="$tmp/a.nc" > "$tmp/a.log" 2>&1
   "$saren" repose $common sleep.speed=0.01 sleep.time=1 run.output="$tmp/b.nc" > "$tmp/b.log" 2>&1
   read -r ma sa < <(sed -n 's/^theta_r = \([-0-9.nan]*\) +- \([0-9.]*\) deg.*/\1 \2/p' "$tmp/a.log")
   read -r mb sb < <(sed -n 's/^theta_r = \([-0-9.nan]*\) +- \([0-9.]*\) deg.*/\1 \2/p' "$tmp/b.log")
