@@ -64,6 +64,16 @@ saren_status saren_vsource_func(saren_vsource *src, saren_vfunc v, saren_vfunc l
 saren_status saren_vsource_file(saren_vsource *src, const char *path, const char *v_var, const char *rh_var,
                                 double depth, double rh_min, saren_error *err);
 
+/* A source bound to the climate API (saren/climate.h), which it borrows: V at
+ * `depth` from saren_climate_volume_at_depth; falling crossings of v_lo found
+ * by the climate's volume-threshold root; rises to v_hi and the surface RH
+ * (saren_climate_rh_at_depth(c, 0)) checked every sample_dt [s]. A sol is
+ * humid when its maximum surface RH is >= rh_min; it is reported (in full) at
+ * the first advance after the sol ends. t_end: the end of the available range. */
+struct saren_climate;
+saren_status saren_vsource_climate(saren_vsource *src, struct saren_climate *c, double depth, double rh_min,
+                                   double sample_dt, double t_end, saren_error *err);
+
 void saren_vsource_free(saren_vsource *src);
 
 /* ---- season driver ------------------------------------------------------------ */

@@ -51,6 +51,7 @@ typedef struct saren_calib {
   double *theta_c_sd; /* spread (std over seeds) [deg]; NaN if the table has none */
   double *theta_r_sd;
   char source[SAREN_STR_MAX]; /* file it came from, for messages and attributes */
+  int dropped;        /* saren_calib_read: volumes skipped because theta_c or theta_r is missing (NaN fill) */
   void *priv;         /* GSL state (private) */
 } saren_calib;
 
@@ -62,7 +63,8 @@ saren_status saren_calib_init(saren_calib *c, int n, const double *v, const doub
 
 /* Read a `saren calibrate` table: variables volume(volume) [m^3],
  * theta_c(volume), theta_r(volume) in degrees (units "degree(s)" or "rad"),
- * optional spread theta_c_std/theta_r_std (also *_sd, *_spread). */
+ * optional spread theta_c_std/theta_r_std (also *_sd, *_spread). Volumes
+ * whose theta_c or theta_r is NaN (no valid runs) are dropped (c->dropped). */
 saren_status saren_calib_read(saren_calib *c, const char *path, saren_error *err);
 
 /* Write a table in the same layout (for tests and tools). title names what

@@ -3,6 +3,8 @@
  * with θc(V), θr(V) from a `saren calibrate` table.
  *
  * V(t) at the sensitive depth comes from (season.source):
+ *   climate the climate API (saren/climate.h), integrated from event to event
+ *           after a spin-up of climate.spinup_years Mars years;
  *   file    a `saren climate` output (bridge_volume(time, depth), rh(time, depth));
  *   ramp    a synthetic, clearly labelled drying/wetting cycle over Ls (for
  *           smoke tests and demonstrations, not a site climate). */
@@ -12,6 +14,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "saren/climate.h"
 #include "saren/coupling.h"
 #include "saren/ncout.h"
 #include "saren/orbit.h"
@@ -19,7 +22,9 @@
 typedef struct season_cfg {
   char output[SAREN_STR_MAX];
   char site[SAREN_STR_MAX], site_file[SAREN_STR_MAX], observations[SAREN_STR_MAX];
-  int source; /* 0 file, 1 ramp */
+  int source; /* 0 climate, 1 file, 2 ramp */
+  int c_forcing, c_layers, c_spinup;
+  double c_rtol, c_vinit, c_sample_sols;
   char climate_file[SAREN_STR_MAX], v_var[SAREN_STR_MAX], rh_var[SAREN_STR_MAX];
   double depth, start_ls, sols, output_sols, summary_sols;
   char table[SAREN_STR_MAX];
@@ -63,7 +68,7 @@ static void progress_cb(double frac, const saren_vstate *st, void *ctx) {
   cli_progress("season", frac * 100, 100, extra);
 }
 
-static int write_output(const cli_args *a, const season_cfg *c, const char *config_text, const saren_vsource *src,
+static int write_output(const cli_args *a, const season_cfg *c, double t_offset, const char *config_text, const saren_vsource *src,
                         const saren_calib *cal, const saren_slope *s, const saren_season_out *o, const saren_pulse *p,
                         int np, const saren_season_metrics *m, saren_error *err) {
   saren_nc *nc = saren_nc_create(c->output, "Saren season: bridge water coupled to an RSL slope (table mode)", a->argc,
@@ -81,6 +86,7 @@ static int write_output(const cli_args *a, const season_cfg *c, const char *conf
   W(saren_nc_def_dim(nc, "event", (size_t)ne)); /* 0: unlimited, no records */
   W(saren_nc_def_dim(nc, "pulse", (size_t)np));
   W(saren_nc_def_var(nc, "time", 'd', 1, dt, src->time_units, "model time (seconds since Ls = 0 of the model year; see orbit.h)", "time"));
+  W(saren_nc_att_text(nc, "time", "comment", "model time on a Keplerian orbit (saren/orbit.h) after any spin-up years; the date in units is a CF reference epoch, not a calendar claim"));
   W(saren_nc_def_var(nc, "ls", 'd', 1, dt, "degree", "areocentric solar longitude Ls", NULL));
   W(saren_nc_def_var(nc, "sol", 'd', 1, dt, "sol", "sols since the start of the coupled run", NULL));
   W(saren_nc_def_var(nc, "x", 'd', 1, dx, "m", "horizontal distance downslope (cell centre)", NULL));
@@ -119,7 +125,8 @@ static int write_output(const cli_args *a, const season_cfg *c, const char *conf
   W(saren_nc_att_double(nc, NULL, "pulse_window_deg", c->pulse.window));
   W(saren_nc_enddef(nc));
 #define COL(field) do { for (int i = 0; i < n; i++) buf[i] = o->rec[i].field; } while (0)
-  COL(t); W(saren_nc_put_double(nc, "time", buf));
+  for (int i = 0; i < n; i++) buf[i] = o->rec[i].t - t_offset;
+  W(saren_nc_put_double(nc, "time", buf));
   COL(ls); W(saren_nc_put_double(nc, "ls", buf));
   for (int i = 0; i < n; i++) buf[i] = (o->rec[i].t - o->rec[0].t) / SAREN_MARS_SOL_S;
   W(saren_nc_put_double(nc, "sol", buf));
@@ -136,7 +143,7 @@ static int write_output(const cli_args *a, const season_cfg *c, const char *conf
   W(saren_nc_put_double(nc, "thickness", o->thickness));
   for (int k = 0; k < ne; k++) {
     const saren_flow_event *f = &o->flow[k];
-    double row[6] = {f->t, f->ls, f->mass, f->x_top, f->x_runout, f->runout};
+    double row[6] = {f->t - t_offset, f->ls, f->mass, f->x_top, f->x_runout, f->runout};
     const char *names[6] = {"event_time", "event_ls", "event_mass", "event_x_top", "event_x_runout", "event_runout"};
     for (int j = 0; j < 6; j++) W(saren_nc_put_double_rec(nc, names[j], (size_t)k, &row[j]));
   }
@@ -213,6 +220,13 @@ int cmd_season(const cli_args *a) {
   c.dep_rate = 3e-8;     /* m/sol: airfall dust, one ~3 µm grain per ~100 sols (Kinch et al. 2007, JGR 112 E06S03) */
   saren_season_def sd;
   saren_season_def_default(&sd);
+  saren_climate_def cdef = saren_default_climate_def();
+  c.c_forcing = cdef.forcing == SAREN_FORCING_SOL_MEAN ? 1 : 0;
+  c.c_layers = cdef.layers;
+  c.c_rtol = cdef.rtol;
+  c.c_spinup = 1;
+  c.c_vinit = cdef.v_init;
+  c.c_sample_sols = 1.0 / 24.0;
   c.v_frac = sd.v_frac;
   c.v_abs = sd.v_abs;
   saren_pulse_def_default(&c.pulse);
@@ -224,7 +238,13 @@ int cmd_season(const cli_args *a) {
       {"season.site", SAREN_KEY_STRING, c.site, 0, 0, NULL, "", "site name (for the output and compare)", 0},
       {"season.site_file", SAREN_KEY_STRING, c.site_file, 0, 0, NULL, "", "the site file in climate/ (recorded in the output)", 0},
       {"season.observations", SAREN_KEY_STRING, c.observations, 0, 0, NULL, "", "observed windows (climate/<site>_obs.ini), used by saren compare", 0},
-      {"season.source", SAREN_KEY_ENUM, &c.source, 0, 0, "file|ramp", "", "V(t): a saren climate output file, or a synthetic ramp (tests/demos)", 0},
+      {"season.source", SAREN_KEY_ENUM, &c.source, 0, 0, "climate|file|ramp", "", "V(t): the climate model, a saren climate output file, or a synthetic ramp (tests/demos)", 0},
+      {"climate.forcing", SAREN_KEY_ENUM, &c.c_forcing, 0, 0, "diurnal|sol-mean", "", "source = climate: diurnal cycle or sol-averaged insolation", 0},
+      {"climate.layers", SAREN_KEY_INT, &c.c_layers, 3, 400, NULL, "", "source = climate: layers of the column", 0},
+      {"climate.rtol", SAREN_KEY_DOUBLE, &c.c_rtol, 1e-12, 0.1, NULL, "", "source = climate: CVODE relative tolerance (docs/climate-numerics.md)", 0},
+      {"climate.spinup_years", SAREN_KEY_INT, &c.c_spinup, 0, 50, NULL, "Mars years", "source = climate: years integrated before the coupled run", 0},
+      {"climate.v_init", SAREN_KEY_DOUBLE, &c.c_vinit, 0, 1e-12, NULL, "m^3", "source = climate: initial bridge volume in every layer", 0},
+      {"climate.sample_sols", SAREN_KEY_DOUBLE, &c.c_sample_sols, 1e-4, 1, NULL, "sol", "source = climate: sub-step for the RH sol maxima and rising V", 0},
       {"season.climate_file", SAREN_KEY_STRING, c.climate_file, 0, 0, NULL, "", "saren climate output (source = file)", 0},
       {"season.v_var", SAREN_KEY_STRING, c.v_var, 0, 0, NULL, "", "bridge volume variable (time, depth) in the climate file", 0},
       {"season.rh_var", SAREN_KEY_STRING, c.rh_var, 0, 0, NULL, "", "RH variable (time, depth) in the climate file (surface = depth 0)", 0},
@@ -276,8 +296,34 @@ int cmd_season(const cli_args *a) {
   saren_calib cal;
   if (saren_calib_read(&cal, c.table, &err)) return cli_error(a, err.msg);
   saren_vsource src;
-  saren_status st;
+  saren_status st = SAREN_OK;
+  saren_site site;
+  saren_climate *clim = NULL;
+  int have_site = 0;
+  double t_offset = 0; /* subtracted from times in the output: whole spin-up years */
+  memset(&site, 0, sizeof site);
   if (c.source == 0) {
+    if (!c.site_file[0]) { saren_calib_free(&cal); return cli_error(a, "season.source = climate needs season.site_file (climate/<site>.ini)"); }
+    if ((st = saren_site_load(c.site_file, 0, NULL, &site, &err))) { saren_calib_free(&cal); return cli_error(a, err.msg); }
+    have_site = 1;
+    if (!c.site[0]) snprintf(c.site, sizeof c.site, "%s", site.name);
+    cdef.forcing = c.c_forcing ? SAREN_FORCING_SOL_MEAN : SAREN_FORCING_DIURNAL;
+    cdef.layers = c.c_layers;
+    cdef.rtol = c.c_rtol;
+    cdef.v_init = c.c_vinit;
+    clim = saren_climate_create(&site, &cdef, &err);
+    if (!clim) st = err.status ? err.status : SAREN_ESOLVER;
+    double Y = SAREN_MARS_YEAR_S;
+    double t_c = c.c_spinup * Y + (isnan(c.start_ls) ? 0.0 : saren_orbit_time_of_ls(c.start_ls));
+    for (int m = 1; !st && m <= 200; m++) {
+      st = saren_climate_advance(clim, t_c * m / 200.0, &err);
+      cli_progress("climate spin-up", m, 200, "");
+    }
+    cli_progress_end();
+    t_offset = c.c_spinup * Y;
+    if (!st) st = saren_vsource_climate(&src, clim, c.depth, c.rh_min, c.c_sample_sols * SAREN_MARS_SOL_S,
+                                        t_c + c.sols * SAREN_MARS_SOL_S, &err);
+  } else if (c.source == 1) {
     if (!c.climate_file[0]) { saren_calib_free(&cal); return cli_error(a, "season.source = file needs season.climate_file (a saren climate output)"); }
     st = saren_vsource_file(&src, c.climate_file, c.v_var, c.rh_var, c.depth, c.rh_min, &err);
   } else {
@@ -286,7 +332,12 @@ int cmd_season(const cli_args *a) {
     if (!st) snprintf(src.name, sizeof src.name, "synthetic ramp (not a climate): log V from %g to %g m^3 over Ls %g-%g, back over Ls %g-%g (humid)",
                       c.r_vwet, c.r_vdry, c.r_dry0, c.r_dry1, c.r_wet0, c.r_wet1);
   }
-  if (st) { saren_calib_free(&cal); return cli_error(a, err.msg); }
+  if (st) {
+    saren_climate_destroy(clim);
+    if (have_site) saren_site_free(&site);
+    saren_calib_free(&cal);
+    return cli_error(a, err.msg);
+  }
   saren_season_def sd2 = sd;
   sd2.v_frac = c.v_frac;
   sd2.v_abs = c.v_abs;
@@ -294,7 +345,7 @@ int cmd_season(const cli_args *a) {
   sd2.q_dep = c.dep_rate / SAREN_MARS_SOL_S;
   sd2.track_max_age = c.max_age_sols * SAREN_MARS_SOL_S;
   sd2.settle_v = c.settle_volume;
-  if (!isnan(c.start_ls) && c.source == 0) {
+  if (!isnan(c.start_ls) && c.source == 1) {
     double y = SAREN_MARS_YEAR_S, tl = saren_orbit_time_of_ls(c.start_ls);
     sd2.t_start = src.t_start + fmod(fmod(tl - src.t_start, y) + y, y);
   } else {
@@ -302,7 +353,7 @@ int cmd_season(const cli_args *a) {
   }
   sd2.t_end = sd2.t_start + c.sols * SAREN_MARS_SOL_S;
   saren_slope s;
-  if (saren_slope_create(&s, &c.slope, &err)) { saren_vsource_free(&src); saren_calib_free(&cal); return cli_error(a, err.msg); }
+  if (saren_slope_create(&s, &c.slope, &err)) goto fail;
   saren_season_out o;
   clock_t c0 = clock();
   st = saren_season_run(&sd2, &src, &cal, &s, &o, cli_is_tty() ? progress_cb : NULL, NULL, &err);
@@ -326,17 +377,21 @@ int cmd_season(const cli_args *a) {
          o.nrec ? o.rec[0].volume : 0.0);
   print_summary(&c, &o, p, np, &m);
   char *cfg = saren_config_dump(keys, nk);
-  int rc = write_output(a, &c, cfg, &src, &cal, &s, &o, p, np, &m, &err);
+  int rc = write_output(a, &c, t_offset, cfg, &src, &cal, &s, &o, p, np, &m, &err);
   free(cfg);
   printf("coupled run: %.2f s CPU; wrote %s\n", wall, rc ? "nothing" : c.output);
   saren_season_out_free(&o);
   saren_slope_free(&s);
   saren_vsource_free(&src);
+  saren_climate_destroy(clim);
+  if (have_site) saren_site_free(&site);
   saren_calib_free(&cal);
   return rc ? cli_error(a, err.msg) : 0;
 fail:
   saren_slope_free(&s);
   saren_vsource_free(&src);
+  saren_climate_destroy(clim);
+  if (have_site) saren_site_free(&site);
   saren_calib_free(&cal);
   return cli_error(a, err.msg);
 }

@@ -183,7 +183,19 @@ saren_status saren_calib_read(saren_calib *c, const char *path, saren_error *err
       if (arr[j][1]) arr[j][1][i] *= f;
     }
   }
-  st = saren_calib_init(c, (int)n, v, tc, tr, sc, sr, err);
+  /* volumes without valid runs carry the fill value (NaN) in saren calibrate
+   * tables: drop them (counted in c->dropped) */
+  size_t k = 0;
+  for (size_t i = 0; i < n; i++) {
+    if (isnan(tc[i]) || isnan(tr[i]) || isnan(v[i])) continue;
+    v[k] = v[i]; tc[k] = tc[i]; tr[k] = tr[i];
+    if (sc) sc[k] = sc[i];
+    if (sr) sr[k] = sr[i];
+    k++;
+  }
+  if (k == 0) { st = saren_fail(err, SAREN_EIO, "%s: no volume has both theta_c and theta_r (all fill values)", path); goto done; }
+  st = saren_calib_init(c, (int)k, v, tc, tr, sc, sr, err);
+  c->dropped = (int)(n - k);
   if (st) {
     char msg[SAREN_ERRLEN];
     snprintf(msg, sizeof msg, "%s", err ? err->msg : "");

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "saren/ncout.h"
 #include "saren/slope.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
@@ -51,6 +52,31 @@ int main(void) {
   remove(path);
   CHECK(saren_calib_read(&rd, "no/such/table.nc", &err) == SAREN_EIO && strstr(err.msg, "no/such/table.nc"),
         "missing table: %s", err.msg);
+
+  /* a table in the layout of saren calibrate: *_sd spread, a volume without
+   * valid runs (NaN fill) that the reader drops */
+  {
+    char *argv[] = {"test_slope"};
+    saren_nc *nc = saren_nc_create(path, "calibrate-layout test table (synthetic)", 1, argv, NULL, &err);
+    const char *dv[] = {"volume"};
+    const double v5[] = {0, 1e-19, 3e-19, 1e-18, 1e-17}, c5[] = {34, 40, NAN, 44, 46}, r5[] = {30, 36, NAN, 40, 42};
+    const double s5[] = {1, 2, NAN, 3, 4};
+    int w = nc && !saren_nc_def_dim(nc, "volume", 5) && !saren_nc_def_var(nc, "volume", 'd', 1, dv, "m3", "V", NULL) &&
+            !saren_nc_def_var(nc, "theta_c", 'd', 1, dv, "degree", "c", NULL) && !saren_nc_def_fill(nc, "theta_c", NAN) &&
+            !saren_nc_def_var(nc, "theta_r", 'd', 1, dv, "degree", "r", NULL) && !saren_nc_def_fill(nc, "theta_r", NAN) &&
+            !saren_nc_def_var(nc, "theta_c_sd", 'd', 1, dv, "degree", "c sd", NULL) &&
+            !saren_nc_def_var(nc, "theta_r_sd", 'd', 1, dv, "degree", "r sd", NULL) && !saren_nc_enddef(nc) &&
+            !saren_nc_put_double(nc, "volume", v5) && !saren_nc_put_double(nc, "theta_c", c5) &&
+            !saren_nc_put_double(nc, "theta_r", r5) && !saren_nc_put_double(nc, "theta_c_sd", s5) &&
+            !saren_nc_put_double(nc, "theta_r_sd", s5) && !saren_nc_close(nc, 1, &err);
+    CHECK(w, "calibrate-layout table written (%s)", err.msg);
+    CHECK(saren_calib_read(&rd, path, &err) == SAREN_OK && rd.n == 4 && rd.dropped == 1 && rd.v[2] == 1e-18 &&
+              rd.theta_r_sd[3] == 4,
+          "reader drops the NaN volume (n %d, dropped %d) and reads the *_sd spread", rd.n, rd.dropped);
+    CHECK_NEAR(saren_calib_theta_c(&rd, 1e-18), 44, 1e-12, "calibrate-layout table interpolates at a node");
+    saren_calib_free(&rd);
+    remove(path);
+  }
 
   /* ---- slope on the default RSL profile ---- */
   saren_slope_def def;

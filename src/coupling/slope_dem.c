@@ -1,0 +1,681 @@
+/* DEM-mode slope: a 2D DEM strip of the slope, a scaled analogue of the site
+ * profile (saren/slope_dem.h). Drives a saren_world (saren/dem.h) without
+ * touching its internals: glued bed grains, one upper wall, an open lower end,
+ * one global bridge volume, sleeping for the grains at rest. */
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "saren/slope_dem.h"
+
+#define DEG (SAREN_PI / 180.0)
+/* Generation: column spacing and vertical spacing of generated grains / d_max
+ * (> 1 so no two generated grains overlap; the columns settle by < 10% of d). */
+#define GEN_SPACING 1.1
+/* x jitter of a generated grain / d_max (keeps column spacing >= d_max) */
+#define GEN_JITTER 0.05
+/* Gap between glued bed grains and clearance of new grains / r_min (numerical, << a grain) */
+#define BED_GAP 0.02
+/* Steps between at-rest checks (as the repose scene) */
+#define CHECK_STEPS 200
+
+struct saren_slope_dem {
+  saren_slope_dem_def def;
+  saren_world *w;
+  int cap;                  /* world capacity = largest number of grains ever added (ids < cap) */
+  double scale, x0p, z0p;   /* site profile origin: x_site = x0p + x/scale, z_site = z0p + z/scale */
+  double L, zmax;           /* strip length and top [m] */
+  double dmean, dmax, rmin, g;
+  int n_bed, n_added;
+  double cw;                /* view cell width (strip) [m] */
+  double *bed_top;          /* per cell, strip [m] */
+  double *surf;             /* per cell: highest mobile grain top (strip), NAN if none */
+  saren_slope view;         /* site-equivalent cells */
+  /* per grain id */
+  double *rad, *xs, *ys, *xreach;
+  unsigned char *was, *now;
+  int *cross;               /* per cell */
+  gsl_rng *rng;
+  double budget;            /* deposit not yet made into grains: solid area [m^2] (strip) */
+  saren_slope_dem_stats st;
+};
+
+static double cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void saren_slope_dem_def_default(saren_slope_dem_def *d) {
+  memset(d, 0, sizeof *d);
+  d->world = saren_default_world_def();
+  d->world.k = 10.0; /* N/m: `saren repose` default (src/cli/repose_keys.c DEFAULT_K; docs/performance.md) */
+  saren_slope_def sd;
+  saren_slope_def_default(&sd);
+  d->profile_x = sd.profile_x;
+  d->profile_z = sd.profile_z;
+  d->rho_bulk = sd.rho_bulk;
+  d->h_cover = sd.h_cover;
+  d->gravity = 3.7;            /* Mars (paper §4) */
+  d->tc_per_dt = 50.0;         /* design §1 */
+  d->grains = 3000;            /* issue 4 §5: a strip of ~3000 grains */
+  d->layers = 4.0;             /* assumption: a few grains of loose sand over the bed */
+  d->mean_diameter = 250e-6;   /* paper Fig. 2 */
+  d->diameter_spread = 50e-6;  /* paper §3.3 */
+  d->v_wet = 2e-18;            /* paper Fig. 2: the Mars point */
+  d->seed = 1;
+  d->cell_grains = 1.0;
+  d->slope_window = 16.0;      /* grain-scale roughness ~0.3 d gives ~1 deg noise in a 16-cell fit */
+  d->move_min = 1.0;
+  d->track_grains = 2;
+  d->rest_speed = 0.01;        /* as repose (saren/scene.h) */
+  d->rest_time = 5.0;
+  d->sleep_speed = 0.01;       /* docs/performance.md: sleeping at 0.01 / 1 leaves theta_r within the seed spread */
+  d->sleep_time = 1.0;
+  d->settle_time_max = 10.0;
+  d->relax_time_max = 5.0;
+  d->reserve = 0.2;
+}
+
+int saren_slope_dem_keys(saren_slope_dem_def *d, saren_key *k) {
+  int n = 0;
+#define K(name, type, ptr, lo, hi, unit, help) k[n++] = (saren_key){name, type, ptr, lo, hi, NULL, unit, help, 0}
+  K("dem.grains", SAREN_KEY_INT, &d->grains, 10, 1e6, "", "mobile grains in the strip (issue 4: ~3000); sets the strip's scale");
+  K("dem.layers", SAREN_KEY_DOUBLE, &d->layers, 1, 100, "grains", "sand thickness in grains (assumption: a few)");
+  K("dem.mean_diameter", SAREN_KEY_DOUBLE, &d->mean_diameter, 1e-6, 0.01, "m", "mean grain diameter (paper Fig. 2: 250e-6)");
+  K("dem.diameter_spread", SAREN_KEY_DOUBLE, &d->diameter_spread, 0, 0.01, "m", "diameters uniform in mean +- spread (paper §3.3: 50e-6)");
+  K("dem.v_wet", SAREN_KEY_DOUBLE, &d->v_wet, 0, 1e-12, "m^3", "bridge volume of the wet deposit (paper Fig. 2: 2e-18)");
+  K("dem.seed", SAREN_KEY_INT, &d->seed, 0, 2e9, "", "seed of grain sizes and positions");
+  K("dem.gravity", SAREN_KEY_DOUBLE, &d->gravity, 1e-3, 100, "m s-2", "gravity (3.7 Mars)");
+  K("dem.k", SAREN_KEY_DOUBLE, &d->world.k, 1e-6, 1e12, "N m-1", "normal stiffness (repose default 10, docs/performance.md)");
+  K("dem.tc_per_dt", SAREN_KEY_DOUBLE, &d->tc_per_dt, 2, 1e6, "", "t_c / dt (design §1: 50)");
+  K("dem.mu", SAREN_KEY_DOUBLE, &d->world.mu, 0, 10, "", "sliding friction (paper §3.3: 0.6)");
+  K("dem.mu_r", SAREN_KEY_DOUBLE, &d->world.mu_r, 0, 10, "", "rolling friction (paper §3.3: 0.075)");
+  K("dem.cell_grains", SAREN_KEY_DOUBLE, &d->cell_grains, 0.5, 100, "d_mean", "output cell width");
+  K("dem.slope_window", SAREN_KEY_DOUBLE, &d->slope_window, 2, 1000, "d_mean", "fit window of the steepest free-surface slope");
+  K("dem.move_min", SAREN_KEY_DOUBLE, &d->move_min, 0.01, 100, "d_mean", "a grain displaced more than this moved");
+  K("dem.track_grains", SAREN_KEY_INT, &d->track_grains, 1, 1000, "", "moved grains crossing a cell that mark a track");
+  K("dem.rest_speed", SAREN_KEY_DOUBLE, &d->rest_speed, 1e-9, 1, "sqrt(g d)", "at rest: largest speed below this (as repose)");
+  K("dem.rest_time", SAREN_KEY_DOUBLE, &d->rest_time, 0, 1e4, "sqrt(d/g)", "... for this long (as repose)");
+  K("dem.sleep_speed", SAREN_KEY_DOUBLE, &d->sleep_speed, 0, 1, "sqrt(g d)", "grains slower than this sleep (0: off; docs/performance.md)");
+  K("dem.sleep_time", SAREN_KEY_DOUBLE, &d->sleep_time, 0, 1e4, "sqrt(d/g)", "... after this long");
+  K("dem.settle_time_max", SAREN_KEY_DOUBLE, &d->settle_time_max, 1e-3, 1e4, "s", "limit of the initial wet settling");
+  K("dem.relax_time_max", SAREN_KEY_DOUBLE, &d->relax_time_max, 1e-3, 1e4, "s", "limit of one relaxation (counted if hit)");
+  K("dem.reserve", SAREN_KEY_DOUBLE, &d->reserve, 0, 10, "", "capacity for deposited grains, fraction of dem.grains");
+#undef K
+  return n;
+}
+
+void saren_slope_dem_free(saren_slope_dem *s) {
+  if (!s) return;
+  saren_world_destroy(s->w);
+  free(s->bed_top); free(s->surf);
+  free(s->rad); free(s->xs); free(s->ys); free(s->xreach); free(s->was); free(s->now); free(s->cross);
+  saren_slope_free(&s->view);
+  if (s->rng) gsl_rng_free(s->rng);
+  free(s);
+}
+
+static double grain_mass(const saren_slope_dem *s, double r) {
+  double rho = s->def.world.density;
+  return s->def.world.disk_mass ? rho * SAREN_PI * r * r : rho * 4.0 / 3.0 * SAREN_PI * r * r * r;
+}
+
+/* Lowest centre height for a grain of radius r at x that clears every grain
+ * in the world by `gap` (touching from above); floor_y if none is in reach. */
+static double clear_height(const saren_slope_dem *s, double x, double r, double gap, double floor_y) {
+  saren_grains g = saren_world_grains(s->w);
+  double y = floor_y;
+  for (int j = 0; j < g.n; j++) {
+    double reach = g.r[j] + r + gap, dx = x - g.x[j];
+    if (fabs(dx) >= reach) continue;
+    double yy = g.y[j] + sqrt(reach * reach - dx * dx);
+    if (yy > y) y = yy;
+  }
+  return y;
+}
+
+static int cell_of(const saren_slope_dem *s, double x) {
+  int c = (int)floor(x / s->cw);
+  if (c < 0) c = 0;
+  if (c >= s->view.n) c = s->view.n - 1;
+  return c;
+}
+
+/* Free surface per cell and the view's h. */
+static void update_view(saren_slope_dem *s) {
+  saren_grains g = saren_world_grains(s->w);
+  int n = s->view.n;
+  for (int c = 0; c < n; c++) s->surf[c] = NAN;
+  for (int i = 0; i < g.n; i++) {
+    if (g.fixed[i]) continue;
+    if (g.x[i] < 0 || g.x[i] >= s->L) continue;
+    int c = cell_of(s, g.x[i]);
+    double top = g.y[i] + g.r[i];
+    if (isnan(s->surf[c]) || top > s->surf[c]) s->surf[c] = top;
+  }
+  for (int c = 0; c < n; c++) {
+    double h = isnan(s->surf[c]) ? 0.0 : s->surf[c] - s->bed_top[c];
+    s->view.h[c] = (h > 0 ? h : 0.0) / s->scale;
+  }
+}
+
+/* Least-squares slope dy/dx of the surface over cells [a, a+wn); sand_only:
+ * every cell must hold sand (else returns NAN); otherwise bare cells use the bed top. */
+static double window_slope(const saren_slope_dem *s, int a, int wn, int sand_only) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  double hmin = SAREN_DEM_SAND_D * s->dmean;
+  for (int c = a; c < a + wn; c++) {
+    int sand = !isnan(s->surf[c]) && s->surf[c] - s->bed_top[c] >= hmin;
+    if (sand_only && !sand) return NAN;
+    double x = (c + 0.5) * s->cw, y = sand ? s->surf[c] : s->bed_top[c];
+    sx += x; sy += y; sxx += x * x; sxy += x * y;
+  }
+  double den = wn * sxx - sx * sx;
+  return den > 0 ? (wn * sxy - sx * sy) / den : NAN;
+}
+
+static int window_cells(const saren_slope_dem *s) {
+  int wn = (int)lround(s->def.slope_window / s->def.cell_grains);
+  if (wn < 2) wn = 2;
+  if (wn > s->view.n) wn = s->view.n;
+  return wn;
+}
+
+double saren_slope_dem_steepest(const saren_slope_dem *s, double *x_at) {
+  int wn = window_cells(s);
+  double best = -INFINITY;
+  int bi = -1;
+  for (int a = 0; a + wn <= s->view.n; a++) {
+    double b = window_slope(s, a, wn, 1);
+    if (isnan(b)) continue;
+    if (-b > best) { best = -b; bi = a; }
+  }
+  if (x_at) *x_at = bi < 0 ? NAN : s->x0p + (bi + 0.5 * wn) * s->cw / s->scale;
+  return bi < 0 ? -90.0 : atan(best) / DEG;
+}
+
+double saren_slope_dem_rsl_length(const saren_slope_dem *s, double t, double max_age) {
+  return saren_slope_rsl_length(&s->view, t, max_age);
+}
+
+double saren_slope_dem_volume(const saren_slope_dem *s) { return saren_slope_volume(&s->view); }
+
+const saren_slope *saren_slope_dem_view(const saren_slope_dem *s) { return &s->view; }
+const saren_world *saren_slope_dem_world(const saren_slope_dem *s) { return s->w; }
+
+saren_slope_dem_stats saren_slope_dem_get_stats(const saren_slope_dem *s) {
+  saren_slope_dem_stats st = s->st;
+  saren_world_stats ws = saren_world_get_stats(s->w);
+  st.n_bed = s->n_bed;
+  st.n_mobile = ws.n - s->n_bed;
+  st.n_lost = ws.lost;
+  st.dt = ws.dt;
+  st.t_c = ws.t_c;
+  return st;
+}
+
+saren_status saren_slope_dem_export(const saren_slope_dem *s, saren_slope *o, saren_error *err) {
+  memset(o, 0, sizeof *o);
+  int n = s->view.n;
+  size_t b = (size_t)n * sizeof(double);
+  o->x = malloc(b); o->zb = malloc(b); o->h = malloc(b); o->track_t = malloc(b); o->cover = malloc(b);
+  o->flux = malloc(b); o->h_old = malloc(b); o->active = calloc((size_t)n, 1);
+  if (!o->x || !o->zb || !o->h || !o->track_t || !o->cover || !o->flux || !o->h_old || !o->active) {
+    saren_slope_free(o);
+    return saren_fail(err, SAREN_ENOMEM, "slope dem: out of memory copying %d cells", n);
+  }
+  o->n = n; o->dx = s->view.dx; o->rho_bulk = s->view.rho_bulk; o->track_min = s->view.track_min; o->h_cover = s->view.h_cover;
+  memcpy(o->x, s->view.x, b); memcpy(o->zb, s->view.zb, b); memcpy(o->h, s->view.h, b);
+  memcpy(o->track_t, s->view.track_t, b); memcpy(o->cover, s->view.cover, b);
+  memset(o->flux, 0, b); memset(o->h_old, 0, b);
+  return SAREN_OK;
+}
+
+/* Step until at rest or t_max. Tracks the downslope-most x per grain id. */
+static saren_status run_to_rest(saren_slope_dem *s, double t_max, int *at_rest, double *elapsed, double *sleep_share,
+                                saren_error *err) {
+  const double v_rest = s->def.rest_speed * sqrt(s->g * s->dmean);
+  const double hold = s->def.rest_time * sqrt(s->dmean / s->g);
+  saren_world_stats s0 = saren_world_get_stats(s->w);
+  double t0 = s0.time, still = 0.0;
+  long mob_sleep = 0, mob_all = 0;
+  *at_rest = 0;
+  for (;;) {
+    saren_world_stats a = saren_world_get_stats(s->w);
+    saren_status st = saren_world_step(s->w, CHECK_STEPS, err);
+    if (st) return st;
+    saren_world_stats b = saren_world_get_stats(s->w);
+    long dsleep = b.sleeping_steps - a.sleeping_steps, dpart = b.particle_steps - a.particle_steps;
+    long fixed_steps = (long)CHECK_STEPS * s->n_bed;
+    long ms = dsleep - fixed_steps;
+    if (ms < 0) ms = 0;
+    mob_sleep += ms;
+    mob_all += ms + dpart;
+    s->st.particle_steps += dpart;
+    s->st.mobile_sleeping += ms;
+    saren_grains g = saren_world_grains(s->w);
+    for (int i = 0; i < g.n; i++) {
+      if (g.fixed[i]) continue;
+      int id = g.id[i];
+      if (g.x[i] > s->xreach[id]) s->xreach[id] = g.x[i];
+    }
+    int all_asleep = dpart == 0 && b.n == a.n; /* no mobile grain integrated in the whole chunk */
+    if (b.max_speed < v_rest) still += CHECK_STEPS * b.dt;
+    else still = 0.0;
+    if (all_asleep || still >= hold) { *at_rest = 1; break; }
+    if (b.time - t0 >= t_max) break;
+  }
+  *elapsed = saren_world_get_stats(s->w).time - t0;
+  *sleep_share = mob_all > 0 ? (double)mob_sleep / (double)mob_all : 0.0;
+  return SAREN_OK;
+}
+
+saren_status saren_slope_dem_relax(saren_slope_dem *s, double V, double t, int settle, saren_dem_flow *flow,
+                                   saren_error *err) {
+  saren_dem_flow f;
+  memset(&f, 0, sizeof f);
+  f.x_top = f.x_runout = NAN;
+  double c0 = cpu_now();
+  saren_status st = saren_world_set_bridge_volume(s->w, V, err);
+  if (st) return st;
+  saren_grains g = saren_world_grains(s->w);
+  memset(s->was, 0, (size_t)s->cap);
+  for (int i = 0; i < g.n; i++) {
+    if (g.fixed[i]) continue;
+    int id = g.id[i];
+    s->was[id] = 1;
+    s->xs[id] = g.x[i]; s->ys[id] = g.y[i]; s->xreach[id] = g.x[i];
+  }
+  int left0 = saren_world_get_stats(s->w).removed_edge;
+  double tmax = settle == 2 ? s->def.settle_time_max : s->def.relax_time_max;
+  if ((st = run_to_rest(s, tmax, &f.at_rest, &f.sim_time, &f.sleep_share, err))) return st;
+  saren_world_stats ws = saren_world_get_stats(s->w);
+  f.left = ws.removed_edge - left0;
+  s->st.n_left += f.left;
+  g = saren_world_grains(s->w);
+  memset(s->now, 0, (size_t)s->cap);
+  const double dmin = s->def.move_min * s->dmean;
+  double area = 0.0, xtop = INFINITY, xrun = -INFINITY;
+  int n = s->view.n;
+  memset(s->cross, 0, (size_t)n * sizeof *s->cross);
+  for (int pass = 0; pass < 2; pass++) {
+    /* pass 0: grains still on the strip; pass 1: grains that left */
+    int count = pass == 0 ? g.n : s->cap;
+    for (int k = 0; k < count; k++) {
+      int id;
+      double disp, xr;
+      if (pass == 0) {
+        if (g.fixed[k]) continue;
+        id = g.id[k];
+        s->now[id] = 1;
+        if (!s->was[id]) continue;
+        disp = hypot(g.x[k] - s->xs[id], g.y[k] - s->ys[id]);
+        if (disp > f.max_disp) f.max_disp = disp;
+        if (!(disp > dmin)) continue;
+        xr = s->xreach[id];
+      } else {
+        id = k;
+        if (!s->was[id] || s->now[id]) continue;
+        xr = fmax(s->xreach[id], s->L);
+      }
+      f.moved++;
+      f.mass += grain_mass(s, s->rad[id]);
+      area += SAREN_PI * s->rad[id] * s->rad[id];
+      if (s->xs[id] < xtop) xtop = s->xs[id];
+      if (xr > xrun) xrun = xr;
+      int ca = cell_of(s, fmin(s->xs[id], xr)), cb = cell_of(s, fmax(s->xs[id], xr));
+      for (int c = ca; c <= cb; c++) s->cross[c]++;
+    }
+  }
+  if (f.moved > 0) {
+    f.x_top = s->x0p + xtop / s->scale;
+    f.x_runout = s->x0p + fmin(xrun, s->L) / s->scale;
+    double phi = s->st.solid_fraction > 0 ? s->st.solid_fraction : 1.0;
+    f.volume = area / phi / (s->scale * s->scale);
+    if (!settle)
+      for (int c = 0; c < n; c++)
+        if (s->cross[c] >= s->def.track_grains) { s->view.track_t[c] = t; s->view.cover[c] = 0.0; }
+  }
+  update_view(s);
+  f.cpu_time = cpu_now() - c0;
+  s->st.relaxations++;
+  if (!f.at_rest) s->st.not_at_rest++;
+  s->st.sim_time += f.sim_time;
+  s->st.cpu_time += f.cpu_time;
+  if (flow) *flow = f;
+  return SAREN_OK;
+}
+
+int saren_slope_dem_deposit(saren_slope_dem *s, double dh, double theta_max, saren_error *err) {
+  if (!(dh > 0)) return 0;
+  int n = s->view.n, wn = window_cells(s), elig = 0;
+  double tmax = tan(theta_max * DEG);
+  unsigned char *ok = (unsigned char *)s->cross; /* scratch */
+  for (int c = 0; c < n; c++) {
+    int a = c - wn / 2;
+    if (a < 0) a = 0;
+    if (a + wn > n) a = n - wn;
+    double b = window_slope(s, a, wn, 0);
+    ok[c] = !isnan(b) && -b < tmax;
+    elig += ok[c];
+  }
+  /* cover on every track, as table mode (fines settle on the whole track) */
+  for (int c = 0; c < n; c++) {
+    if (isnan(s->view.track_t[c])) continue;
+    s->view.cover[c] += dh;
+    if (s->view.cover[c] >= s->view.h_cover * (1.0 - 1e-9)) { s->view.track_t[c] = NAN; s->view.cover[c] = 0.0; }
+  }
+  if (elig == 0) return 0;
+  double phi = s->st.solid_fraction > 0 ? s->st.solid_fraction : 1.0;
+  s->budget += dh * s->scale * s->cw * elig * phi;
+  int inserted = 0;
+  double gap = BED_GAP * s->rmin;
+  for (;;) {
+    if (s->n_added >= s->cap) break; /* reserve used up: the budget keeps accumulating (reported) */
+    double r = 0.5 * (s->dmean + s->def.diameter_spread * (2.0 * gsl_rng_uniform(s->rng) - 1.0));
+    if (s->budget < SAREN_PI * r * r) break;
+    int pick = (int)gsl_rng_uniform_int(s->rng, (unsigned long)elig), c = 0;
+    for (c = 0; c < n; c++)
+      if (ok[c] && pick-- == 0) break;
+    double x = (c + gsl_rng_uniform(s->rng)) * s->cw;
+    if (x < r) x = r;
+    if (x > s->L - r) x = s->L - r;
+    double y = clear_height(s, x, r, gap, s->bed_top[c] + r);
+    int i = saren_world_add_grain(s->w, x, y, r, 0);
+    if (i < 0) return saren_fail(err, SAREN_ESTATE, "slope dem: could not insert a deposited grain at x = %g m", x), -1;
+    saren_grains g = saren_world_grains(s->w);
+    s->rad[g.id[i]] = r;
+    s->n_added++;
+    s->st.n_inserted++;
+    s->budget -= SAREN_PI * r * r;
+    s->st.deposited += SAREN_PI * r * r / phi / (s->scale * s->scale);
+    inserted++;
+  }
+  /* restore the crossing counts' scratch use */
+  memset(s->cross, 0, (size_t)n * sizeof *s->cross);
+  return inserted;
+}
+
+saren_slope_dem *saren_slope_dem_create(const saren_slope_dem_def *d, saren_error *err) {
+  const saren_list *px = &d->profile_x, *pz = &d->profile_z;
+  if (px->n < 2 || px->n != pz->n) {
+    saren_fail(err, SAREN_EINVAL, "slope dem: slope.profile_x and slope.profile_z need the same number (>= 2) of points (%d, %d)", px->n, pz->n);
+    return NULL;
+  }
+  for (int i = 1; i < px->n; i++)
+    if (!(px->v[i] > px->v[i - 1])) {
+      saren_fail(err, SAREN_EINVAL, "slope dem: slope.profile_x must be strictly increasing (point %d)", i);
+      return NULL;
+    }
+  if (d->grains < 1 || !(d->layers >= 1) || !(d->mean_diameter > 0) || d->diameter_spread < 0 ||
+      d->diameter_spread >= d->mean_diameter || !(d->gravity > 0) || !(d->tc_per_dt >= 2) || !(d->cell_grains > 0) ||
+      !(d->slope_window >= 2) || !(d->v_wet >= 0) || d->track_grains < 1 || !(d->rho_bulk > 0) || !(d->h_cover > 0)) {
+    saren_fail(err, SAREN_EINVAL, "slope dem: dem.grains >= 1, dem.layers >= 1, 0 <= dem.diameter_spread < dem.mean_diameter, "
+               "dem.gravity > 0, dem.tc_per_dt >= 2, dem.slope_window >= 2, dem.v_wet >= 0 required");
+    return NULL;
+  }
+  saren_slope_dem *s = calloc(1, sizeof *s);
+  if (!s) { saren_fail(err, SAREN_ENOMEM, "slope dem: out of memory"); return NULL; }
+  s->def = *d;
+  s->dmean = d->mean_diameter;
+  s->dmax = d->mean_diameter + d->diameter_spread;
+  s->rmin = 0.5 * (d->mean_diameter - d->diameter_spread);
+  s->g = d->gravity;
+  double colsp = GEN_SPACING * s->dmax;
+  int ncol = (int)ceil(d->grains / d->layers);
+  s->L = ncol * colsp;
+  double site_len = px->v[px->n - 1] - px->v[0];
+  s->scale = s->L / site_len;
+  s->x0p = px->v[0];
+  double zmin = INFINITY, zmx = -INFINITY;
+  for (int i = 0; i < pz->n; i++) { zmin = fmin(zmin, pz->v[i]); zmx = fmax(zmx, pz->v[i]); }
+  s->z0p = zmin;
+  s->zmax = (zmx - zmin) * s->scale;
+  /* scaled profile points */
+  int np = px->n;
+  double PX[SAREN_LIST_MAX], PZ[SAREN_LIST_MAX], arc[SAREN_LIST_MAX];
+  arc[0] = 0;
+  for (int i = 0; i < np; i++) {
+    PX[i] = (px->v[i] - s->x0p) * s->scale;
+    PZ[i] = (pz->v[i] - zmin) * s->scale;
+    if (i) arc[i] = arc[i - 1] + hypot(PX[i] - PX[i - 1], PZ[i] - PZ[i - 1]);
+  }
+  double S = arc[np - 1];
+  int bed_cap = (int)ceil(S / (2.0 * s->rmin)) + 4;
+  int mobile_cap = d->grains + (int)ceil(d->reserve * d->grains);
+  s->cap = bed_cap + mobile_cap;
+  saren_world_def wd = d->world;
+  wd.gravity_x = 0.0;
+  wd.gravity_y = -d->gravity;
+  wd.dt_fraction = 1.0 / d->tc_per_dt;
+  wd.bridge_volume = d->v_wet;
+  wd.sleep_speed = d->sleep_speed * sqrt(s->g * s->dmean);
+  wd.sleep_time = d->sleep_time * sqrt(s->dmean / s->g);
+  wd.slow_speed = d->rest_speed * sqrt(s->g * s->dmean);
+  s->w = saren_world_create(&wd, s->cap, err);
+  s->rng = gsl_rng_alloc(gsl_rng_mt19937);
+  int ncell = (int)floor(s->L / (d->cell_grains * s->dmean));
+  if (ncell < 2) ncell = 2;
+  s->cw = s->L / ncell;
+  size_t nb = (size_t)ncell * sizeof(double), cb = (size_t)s->cap * sizeof(double);
+  s->bed_top = malloc(nb); s->surf = malloc(nb); s->cross = calloc((size_t)ncell, sizeof *s->cross);
+  s->rad = calloc((size_t)s->cap, sizeof(double)); s->xs = malloc(cb); s->ys = malloc(cb); s->xreach = malloc(cb);
+  s->was = calloc((size_t)s->cap, 1); s->now = calloc((size_t)s->cap, 1);
+  saren_slope *v = &s->view;
+  v->x = malloc(nb); v->zb = malloc(nb); v->h = calloc((size_t)ncell, sizeof(double)); v->track_t = malloc(nb);
+  v->cover = calloc((size_t)ncell, sizeof(double)); v->flux = calloc((size_t)ncell, sizeof(double));
+  v->h_old = calloc((size_t)ncell, sizeof(double)); v->active = calloc((size_t)ncell, 1);
+  if (!s->w || !s->rng || !s->bed_top || !s->surf || !s->cross || !s->rad || !s->xs || !s->ys || !s->xreach || !s->was ||
+      !s->now || !v->x || !v->zb || !v->h || !v->track_t || !v->cover || !v->flux || !v->h_old || !v->active) {
+    if (s->w) saren_fail(err, SAREN_ENOMEM, "slope dem: out of memory for %d grains", s->cap);
+    saren_slope_dem_free(s);
+    return NULL;
+  }
+  gsl_rng_set(s->rng, d->seed);
+  /* bed: glued grains along the scaled profile by arclength, nearly touching */
+  double gap = BED_GAP * s->rmin, sa = 0.0, rprev = 0.0;
+  int seg = 0;
+  for (;;) {
+    double r = 0.5 * (s->dmean + d->diameter_spread * (2.0 * gsl_rng_uniform(s->rng) - 1.0));
+    double sc = s->n_bed == 0 ? r : sa + rprev + r + gap;
+    if (sc > S || s->n_bed >= bed_cap) break;
+    while (seg + 2 < np && sc > arc[seg + 1]) seg++;
+    double f = (sc - arc[seg]) / (arc[seg + 1] - arc[seg]);
+    double x = PX[seg] + f * (PX[seg + 1] - PX[seg]), z = PZ[seg] + f * (PZ[seg + 1] - PZ[seg]);
+    int i = saren_world_add_grain(s->w, x, z, r, 1);
+    if (i < 0) break;
+    s->rad[i] = r;
+    s->n_bed++;
+    sa = sc;
+    rprev = r;
+  }
+  s->n_added = s->n_bed;
+  /* bed top per cell (the glued grains covering the cell centre) */
+  saren_grains g = saren_world_grains(s->w);
+  for (int c = 0; c < ncell; c++) {
+    double xc = (c + 0.5) * s->cw, top = -INFINITY;
+    for (int j = 0; j < g.n; j++) {
+      double dx = xc - g.x[j];
+      if (fabs(dx) < g.r[j]) top = fmax(top, g.y[j] + sqrt(g.r[j] * g.r[j] - dx * dx));
+    }
+    if (!isfinite(top)) { /* a gap exactly at the centre: interpolate the profile */
+      int k = 0;
+      while (k + 2 < np && xc > PX[k + 1]) k++;
+      top = PZ[k] + (xc - PX[k]) / (PX[k + 1] - PX[k]) * (PZ[k + 1] - PZ[k]) + 0.5 * s->dmean;
+    }
+    s->bed_top[c] = top;
+    v->x[c] = s->x0p + xc / s->scale;
+    v->zb[c] = s->z0p + top / s->scale;
+    v->track_t[c] = NAN;
+  }
+  v->n = ncell;
+  v->dx = s->cw / s->scale;
+  v->rho_bulk = d->rho_bulk;
+  v->track_min = SAREN_SLOPE_HEPS; /* unused in DEM mode: tracks come from grains (dem.track_grains) */
+  v->h_cover = d->h_cover;
+  /* sand: columns of `layers` grains above the bed */
+  int made = 0;
+  for (int k = 0; k < ncol && made < d->grains; k++) {
+    int in_col = (int)lround((k + 1) * d->layers) - (int)lround(k * d->layers);
+    double xc = (k + 0.5) * colsp;
+    double y = -INFINITY;
+    for (int q = 0; q < in_col && made < d->grains; q++) {
+      double r = 0.5 * (s->dmean + d->diameter_spread * (2.0 * gsl_rng_uniform(s->rng) - 1.0));
+      double x = xc + GEN_JITTER * s->dmax * (2.0 * gsl_rng_uniform(s->rng) - 1.0);
+      double yy = q == 0 ? clear_height(s, x, r, gap, -INFINITY) : y + colsp;
+      if (!isfinite(yy)) yy = s->bed_top[cell_of(s, x)] + r + gap;
+      int i = saren_world_add_grain(s->w, x, yy, r, 0);
+      if (i < 0) break;
+      s->rad[saren_world_grains(s->w).id[i]] = r;
+      y = yy;
+      made++;
+      s->n_added++;
+    }
+  }
+  s->st.n_generated = made;
+  double top_y = s->zmax + (d->layers + 10.0) * colsp;
+  saren_world_add_wall(s->w, 0.0, -2.0 * s->dmax, 0.0, top_y + 200.0 * s->dmax);
+  /* domain: past the lower end (x > L + 2 d_max, or dropping 10 d_max below
+   * the lowest bed point within 3 d_max of the end: wet grains swing back
+   * under the edge on their bridges before they drop) is leaving over the
+   * end; elsewhere (through the bed, over the top wall) it is lost */
+  saren_world_set_domain(s->w, -2.0 * s->dmax, s->L + 2.0 * s->dmax, -10.0 * s->dmax, top_y + 400.0 * s->dmax,
+                         s->L - 3.0 * s->dmax, top_y + 1000.0 * s->dmax);
+  saren_status st = saren_world_prepare(s->w, err);
+  if (st) { saren_slope_dem_free(s); return NULL; }
+  double c0 = cpu_now();
+  saren_dem_flow f;
+  st = saren_slope_dem_relax(s, d->v_wet, 0.0, 2, &f, err);
+  s->st.settle_cpu = cpu_now() - c0;
+  if (st) { saren_slope_dem_free(s); return NULL; }
+  /* 2D solid fraction of the settled deposit: disk area / area under the free surface */
+  g = saren_world_grains(s->w);
+  double disks = 0.0, bulk = 0.0;
+  for (int i = 0; i < g.n; i++)
+    if (!g.fixed[i] && g.x[i] >= 0 && g.x[i] < s->L) disks += SAREN_PI * g.r[i] * g.r[i];
+  for (int c = 0; c < ncell; c++) bulk += s->view.h[c] * s->scale * s->cw;
+  s->st.solid_fraction = bulk > 0 ? disks / bulk : 0.0;
+  s->st.scale = s->scale;
+  return s;
+}
+
+/* ---- season in DEM mode -------------------------------------------------------- */
+
+static saren_status dem_add_rec(saren_season_out *o, const saren_slope_dem *d, const saren_vstate *st, double tc, double tr,
+                                double max_age, int event, saren_error *err) {
+  const saren_slope *s = &d->view;
+  if (o->nrec > 0 && o->rec[o->nrec - 1].t >= st->t) {
+    o->nrec--;
+    event |= o->rec[o->nrec].event;
+  }
+  if (o->nrec == o->caprec) {
+    int cap = o->caprec ? 2 * o->caprec : 1024;
+    saren_season_rec *r = realloc(o->rec, (size_t)cap * sizeof *r);
+    if (!r) return saren_fail(err, SAREN_ENOMEM, "season dem: out of memory for records");
+    o->rec = r;
+    double *th = realloc(o->thickness, (size_t)cap * (size_t)s->n * sizeof *th);
+    if (!th) return saren_fail(err, SAREN_ENOMEM, "season dem: out of memory for thickness records");
+    o->thickness = th;
+    o->caprec = cap;
+  }
+  saren_season_rec *r = &o->rec[o->nrec];
+  r->t = st->t;
+  r->ls = st->ls;
+  r->v = st->v;
+  r->theta_c = tc;
+  r->theta_r = tr;
+  r->steepest = saren_slope_dem_steepest(d, NULL);
+  r->rsl_length = saren_slope_rsl_length(s, st->t, max_age);
+  r->volume = saren_slope_volume(s);
+  r->event = event;
+  memcpy(o->thickness + (size_t)o->nrec * (size_t)s->n, s->h, (size_t)s->n * sizeof *s->h);
+  o->ncell = s->n;
+  o->nrec++;
+  return SAREN_OK;
+}
+
+static saren_status dem_add_flow(saren_season_out *o, const saren_vstate *st, const saren_dem_flow *f, double rho_bulk,
+                                 saren_error *err) {
+  if (o->nflow == o->capflow) {
+    int cap = o->capflow ? 2 * o->capflow : 64;
+    saren_flow_event *p = realloc(o->flow, (size_t)cap * sizeof *p);
+    if (!p) return saren_fail(err, SAREN_ENOMEM, "season dem: out of memory for flow events");
+    o->flow = p;
+    o->capflow = cap;
+  }
+  o->flow[o->nflow++] = (saren_flow_event){st->t, st->ls, st->v, f->volume * rho_bulk, f->volume, f->x_top, f->x_runout,
+                                           f->x_runout - f->x_top};
+  return SAREN_OK;
+}
+
+saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *src, const saren_calib *cal,
+                                  saren_slope_dem *dem, saren_season_out *out, saren_season_progress progress,
+                                  void *progress_ctx, saren_error *err) {
+  saren_status s;
+  saren_vstate st;
+  memset(out, 0, sizeof *out);
+  if (!(def->output_dt > 0) || !(def->v_frac > 0) || !(def->v_abs >= 0) || !(def->q_dep >= 0))
+    return saren_fail(err, SAREN_EINVAL, "season dem: output_dt and v_frac must be > 0, v_abs and q_dep >= 0");
+  if ((s = src->query(src->self, &st, err))) return s;
+  double t_end = isnan(def->t_end) ? src->t_end : fmin(def->t_end, src->t_end);
+  if (!isnan(def->t_start) && def->t_start > st.t)
+    if ((s = src->advance(src->self, def->t_start, NAN, NAN, &st, err))) return s;
+  double t0 = st.t;
+  if (!(t_end > t0)) return saren_fail(err, SAREN_EINVAL, "season dem: empty time range [%g, %g] s", t0, t_end);
+  double vs = isnan(def->settle_v) ? st.v : def->settle_v;
+  saren_dem_flow flow;
+  if ((s = saren_slope_dem_relax(dem, vs, st.t, 1, &flow, err))) return s;
+  double tc = cal ? saren_calib_theta_c(cal, st.v) : NAN, tr = cal ? saren_calib_theta_r(cal, st.v) : NAN;
+  if ((s = dem_add_rec(out, dem, &st, tc, tr, def->track_max_age, 0, err))) return s;
+  double v_ref = st.v, next_out = t0 + def->output_dt;
+  long steps = 0;
+  while (st.t < t_end) {
+    if (++steps > def->max_steps)
+      return saren_fail(err, SAREN_ESOLVER, "season dem: more than %ld coupling steps by t = %g s: stuck", def->max_steps, st.t);
+    double t_stop = fmin(next_out, t_end);
+    double dv = fmax(def->v_frac * v_ref, def->v_abs);
+    double v_lo = v_ref - dv, v_hi = v_ref + dv;
+    if (v_lo < 0) v_lo = NAN;
+    int theta_thr = 0;
+    if (cal) {
+      double smax = saren_slope_dem_steepest(dem, NULL), vstar;
+      if (smax > 0 && saren_calib_theta_c_falls_to(cal, smax, st.v, &vstar) && vstar < st.v)
+        if (isnan(v_lo) || vstar > v_lo) { v_lo = vstar; theta_thr = 1; }
+    }
+    double t_prev = st.t;
+    if ((s = src->advance(src->self, t_stop, v_lo, v_hi, &st, err))) return s;
+    if (st.t < t_prev) return saren_fail(err, SAREN_ESOLVER, "season dem: V source went back in time (%g -> %g s)", t_prev, st.t);
+    if (st.crossed == 0 && st.t < t_stop)
+      return saren_fail(err, SAREN_ESOLVER, "season dem: V source stopped at t = %g s before t_stop = %g s without an event", st.t, t_stop);
+    tc = cal ? saren_calib_theta_c(cal, st.v) : NAN;
+    tr = cal ? saren_calib_theta_r(cal, st.v) : NAN;
+    int inserted = 0;
+    if (def->q_dep > 0 && st.humid_s > 0) {
+      double dh = def->q_dep * st.humid_s;
+      inserted = saren_slope_dem_deposit(dem, dh, isnan(tr) ? 90.0 : tr, err);
+      if (inserted < 0) return err ? err->status : SAREN_ESTATE;
+      out->deposited = dem->st.deposited;
+    }
+    int event = st.crossed != 0;
+    memset(&flow, 0, sizeof flow);
+    if (event || inserted > 0) {
+      if ((s = saren_slope_dem_relax(dem, st.v, st.t, 0, &flow, err))) return s;
+      if (flow.moved > 0 && (s = dem_add_flow(out, &st, &flow, saren_slope_dem_view(dem)->rho_bulk, err))) return s;
+    }
+    if (event) {
+      out->nevents++;
+      if (theta_thr && st.crossed < 0 && st.v <= v_lo) out->ntheta_events++;
+      v_ref = st.v;
+    }
+    int regular = st.t >= next_out || st.t >= t_end;
+    if (event || regular || flow.moved > 0)
+      if ((s = dem_add_rec(out, dem, &st, tc, tr, def->track_max_age, event, err))) return s;
+    if (regular)
+      while (next_out <= st.t) next_out += def->output_dt;
+    if (progress) progress((st.t - t0) / (t_end - t0), &st, progress_ctx);
+  }
+  return SAREN_OK;
+}
