@@ -249,7 +249,7 @@ int cmd_season(const cli_args *a) {
       {"season.v_var", SAREN_KEY_STRING, c.v_var, 0, 0, NULL, "", "bridge volume variable (time, depth) in the climate file", 0},
       {"season.rh_var", SAREN_KEY_STRING, c.rh_var, 0, 0, NULL, "", "RH variable (time, depth) in the climate file (surface = depth 0)", 0},
       {"season.depth", SAREN_KEY_DOUBLE, &c.depth, 0, 10, NULL, "m", "sensitive depth: flows are a few cm thick (Dundas et al. 2017 via the seed paper)", 0},
-      {"season.start_ls", SAREN_KEY_DOUBLE, &c.start_ls, 0, 360, NULL, "deg", "Ls at which the coupled run starts (NaN: start of the source)", 0},
+      {"season.start_ls", SAREN_KEY_DOUBLE, &c.start_ls, 0, 360, NULL, "deg", "Ls at which the coupled run starts (NaN: source = climate: Ls of the largest V in the last spin-up year; else the start of the source)", 0},
       {"season.sols", SAREN_KEY_DOUBLE, &c.sols, 0.01, 1e5, NULL, "sol", "length of the coupled run (one Mars year = 668.59)", 0},
       {"season.output_sols", SAREN_KEY_DOUBLE, &c.output_sols, 1e-3, 1e3, NULL, "sol", "regular output spacing (events add records)", 0},
       {"season.summary_sols", SAREN_KEY_DOUBLE, &c.summary_sols, 1, 1e4, NULL, "sol", "sol range per line of the printed summary", 0},
@@ -313,13 +313,29 @@ int cmd_season(const cli_args *a) {
     cdef.v_init = c.c_vinit;
     clim = saren_climate_create(&site, &cdef, &err);
     if (!clim) st = err.status ? err.status : SAREN_ESOLVER;
-    double Y = SAREN_MARS_YEAR_S;
-    double t_c = c.c_spinup * Y + (isnan(c.start_ls) ? 0.0 : saren_orbit_time_of_ls(c.start_ls));
-    for (int m = 1; !st && m <= 200; m++) {
-      st = saren_climate_advance(clim, t_c * m / 200.0, &err);
-      cli_progress("climate spin-up", m, 200, "");
+    double Y = SAREN_MARS_YEAR_S, sol = SAREN_MARS_SOL_S;
+    /* spin-up; the last spin-up year is sampled every sol/4 for the Ls of the
+     * largest V at the sensitive depth, where the run starts when start_ls is
+     * not given (the wettest state of the year: the sand settles there) */
+    double t_spin = c.c_spinup * Y, vmax = -1, ls_vmax = 0;
+    int nstep = (int)ceil(t_spin / (sol / 4));
+    for (int m = 1; !st && m <= nstep; m++) {
+      double tt = fmin(t_spin, m * sol / 4);
+      st = saren_climate_advance(clim, tt, &err);
+      if (!st && tt > t_spin - Y) {
+        double v = saren_climate_volume_at_depth(clim, c.depth);
+        if (v > vmax) { vmax = v; ls_vmax = saren_climate_ls(clim); }
+      }
+      if (m % 50 == 0 || m == nstep) cli_progress("climate spin-up", m, nstep, "");
     }
+    double ls0 = !isnan(c.start_ls) ? c.start_ls : (c.c_spinup > 0 ? ls_vmax : 0.0);
+    if (isnan(c.start_ls)) c.start_ls = ls0; /* recorded in the output's config */
+    double t_c = t_spin + saren_orbit_time_of_ls(ls0);
+    for (int m = 1; !st && m <= 100; m++) st = saren_climate_advance(clim, t_spin + (t_c - t_spin) * m / 100.0, &err);
     cli_progress_end();
+    if (!st && c.c_spinup > 0)
+      printf("climate spin-up: %d Mars years; largest V at %g m in the last: %.3g m^3 at Ls %.1f; coupled run from Ls %.1f\n",
+             c.c_spinup, c.depth, vmax, ls_vmax, ls0);
     t_offset = c.c_spinup * Y;
     if (!st) st = saren_vsource_climate(&src, clim, c.depth, c.rh_min, c.c_sample_sols * SAREN_MARS_SOL_S,
                                         t_c + c.sols * SAREN_MARS_SOL_S, &err);
