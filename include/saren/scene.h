@@ -94,16 +94,19 @@ double saren_pile_angle(const double *x, const double *y, int n, double x_at, do
  * under weight and cohesion is F/k ~ 1e-7 m = 4e-4 d at k = 10 N/m, and
  * precursor slips move the layer's mean by < 0.05 d (docs/tilt.md).
  * theta_c is the free surface's angle to the horizontal when the failing slip
- * began, theta_c_bed - atan(surface slope in the bed frame), measured like
- * theta_r below, so that theta_c - theta_r is the drop of the same surface
- * (a settled surface is parallel to the bed within about a degree).
- * theta_r: the held inclination theta_c_bed is kept while the avalanche
- * runs out and stops against the downslope wall (at rest: the repose
- * criterion); theta_r is the angle to the horizontal of the deposit's free
- * surface: theta_c_bed - atan(slope), with the slope (bed frame) of a
- * least-squares line through the highest grain centre per d_max-wide bin,
- * leaving out bins within 2 d_max of a wall and bins with less than 1.5 d_mean
- * of deposit over the bed. A layer that does not fail by tilt_max is flagged;
+ * began (measured like theta_r below), so that theta_c - theta_r is the drop
+ * of the same surface; a settled surface is parallel to the bed within about
+ * a degree, so theta_c ~ theta_c_bed.
+ * theta_r: the held inclination theta_c_bed is kept while the avalanche runs
+ * out and stops against the downslope wall (at rest: the repose criterion);
+ * theta_r is the angle to the horizontal of the deposit's free surface: a
+ * least-squares line, in the gravity frame, through the highest mobile grain
+ * centre per d_max-wide horizontal bin, leaving out bins whose top grain lies
+ * within 2 d_max of an end wall or less than 1.5 d_mean above the bed top (a
+ * remnant on the bed). Above 45 deg the downslope wall is less steep than the
+ * bed and the run-out fills the box's corner like a basin: such runs are
+ * flagged `confined` and their theta_r is only a lower bound.
+ * A layer that does not fail by tilt_max is flagged;
  * by convention
  * theta_c = theta_r = tilt_max (90: the layer hangs, like repose's 90). */
 typedef struct saren_tilt_def {
@@ -141,7 +144,10 @@ typedef struct saren_tilt_result {
   double fit_rms;          /* [m] rms residual of the final surface line */
   int surface_bins;        /* bins in the final surface fit */
   int failed;              /* 1: failed below tilt_max */
+  int confined;            /* 1: failed with the bed steeper than 45 deg: the run-out fills the box's
+                              corner like a basin, theta_r is only a lower bound (docs/tilt.md) */
   int slips;               /* slips that stopped before d_fail (precursors) */
+  double max_precursor;    /* largest mean downslope displacement of a precursor slip / d_mean */
   int settled;             /* 1: at rest before settle_time_max */
   int at_rest;             /* 1: run-out at rest before flow_time_max */
   int lost;                /* grains that left the box */

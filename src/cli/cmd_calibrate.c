@@ -29,7 +29,7 @@ typedef struct job {
 } job;
 
 typedef struct tilt_rec {
-  int done, status, failed, at_rest, settled, lost, slips;
+  int done, status, failed, at_rest, settled, lost, slips, confined;
   double theta_c, theta_r, theta_c_bed, wall;
 } tilt_rec;
 
@@ -38,10 +38,11 @@ typedef struct repose_rec {
   double theta_r, wall;
 } repose_rec;
 
+/* theta_c counts if finished, settled, at rest, no grain lost; theta_r also needs an unconfined deposit */
 static int tilt_ok(const tilt_rec *r) {
-  return r->done && r->status == 0 && r->settled && r->at_rest && r->lost == 0 && isfinite(r->theta_c) &&
-         isfinite(r->theta_r);
+  return r->done && r->status == 0 && r->settled && r->at_rest && r->lost == 0 && isfinite(r->theta_c);
 }
+static int tilt_ok_r(const tilt_rec *r) { return tilt_ok(r) && !r->confined && isfinite(r->theta_r); }
 static int repose_ok(const repose_rec *r) {
   return r->done && r->status == 0 && r->settled && r->at_rest && r->lost == 0 && isfinite(r->theta_r);
 }
@@ -88,15 +89,15 @@ static int journal_read(const char *path, unsigned long long hash, int nv, int n
       continue;
     }
     char kind[16];
-    int iv, k, status, a, b, c, lost, slips;
+    int iv, k, status, a, b, c, lost, slips, conf;
     double V, x, y, z, wall;
     if (sscanf(line, "%15s", kind) != 1) continue;
     if (strcmp(kind, "tilt") == 0 &&
-        sscanf(line, "tilt %d %d %lg %d %lg %lg %lg %d %d %d %d %d %lg", &iv, &k, &V, &status, &x, &y, &z, &a, &b, &c,
-               &lost, &slips, &wall) == 13 &&
+        sscanf(line, "tilt %d %d %lg %d %lg %lg %lg %d %d %d %d %d %d %lg", &iv, &k, &V, &status, &x, &y, &z, &a, &b, &c,
+               &lost, &slips, &conf, &wall) == 14 &&
         iv >= 0 && iv < nv && k >= 0 && k < ns && V == vols[iv]) {
       tilt_rec *r = &tr[iv * ns + k];
-      *r = (tilt_rec){1, status, a, b, c, lost, slips, x, y, z, wall};
+      *r = (tilt_rec){1, status, a, b, c, lost, slips, conf, x, y, z, wall};
       (*nread)++;
     } else if (strcmp(kind, "repose") == 0 &&
                sscanf(line, "repose %d %d %lg %d %lg %d %d %d %d %lg", &iv, &k, &V, &status, &x, &a, &b, &c, &lost,
@@ -120,41 +121,59 @@ static double now_seconds(void) {
 
 typedef struct table {
   int nv, ns;
-  double *c, *c_sd, *r, *r_sd, *dc, *dc_sd, *rp, *rp_sd;
-  int *nt, *nr;
+  double *c, *c_sd, *r, *r_sd, *dc, *dc_sd, *rp, *rp_sd, *rt, *rt_sd;
+  int *nt, *ntr, *nr, *src;
 } table;
+
+/* theta_r(V) of the table: the tilt deposit's when at least half the seeds
+ * gave an unconfined deposit, else the repose scene's (docs/tilt.md) */
+#define TABLE_MIN_TILT_R(ns) (((ns) + 1) / 2)
 
 static void table_build(table *t, int nv, int ns, const tilt_rec *tr, const repose_rec *rr) {
   t->nv = nv; t->ns = ns;
-  double **arrs[] = {&t->c, &t->c_sd, &t->r, &t->r_sd, &t->dc, &t->dc_sd, &t->rp, &t->rp_sd};
-  for (int q = 0; q < 8; q++) *arrs[q] = malloc((size_t)nv * sizeof(double));
-  t->nt = malloc((size_t)nv * sizeof(int));
-  t->nr = malloc((size_t)nv * sizeof(int));
+  double **arrs[] = {&t->c, &t->c_sd, &t->r, &t->r_sd, &t->dc, &t->dc_sd, &t->rp, &t->rp_sd, &t->rt, &t->rt_sd};
+  for (int q = 0; q < 10; q++) *arrs[q] = malloc((size_t)nv * sizeof(double));
+  int **iarrs[] = {&t->nt, &t->ntr, &t->nr, &t->src};
+  for (int q = 0; q < 4; q++) *iarrs[q] = malloc((size_t)nv * sizeof(int));
   double *a = malloc((size_t)ns * sizeof *a), *b = malloc((size_t)ns * sizeof *b), *d = malloc((size_t)ns * sizeof *d);
   for (int i = 0; i < nv; i++) {
-    int n = 0;
+    int n = 0, m = 0;
     for (int k = 0; k < ns; k++) {
       const tilt_rec *r = &tr[i * ns + k];
       if (!tilt_ok(r)) continue;
-      a[n] = r->theta_c; b[n] = r->theta_r; d[n] = r->theta_c - r->theta_r;
-      n++;
+      a[n++] = r->theta_c;
+      if (!tilt_ok_r(r)) continue;
+      b[m] = r->theta_r; d[m] = r->theta_c - r->theta_r;
+      m++;
     }
     t->nt[i] = n;
+    t->ntr[i] = m;
     mean_sd(a, n, &t->c[i], &t->c_sd[i]);
-    mean_sd(b, n, &t->r[i], &t->r_sd[i]);
-    mean_sd(d, n, &t->dc[i], &t->dc_sd[i]);
+    mean_sd(b, m, &t->rt[i], &t->rt_sd[i]);
+    double dmean, dsd;
+    mean_sd(d, m, &dmean, &dsd);
     n = 0;
     for (int k = 0; k < ns; k++)
       if (repose_ok(&rr[i * ns + k])) a[n++] = rr[i * ns + k].theta_r;
     t->nr[i] = n;
     mean_sd(a, n, &t->rp[i], &t->rp_sd[i]);
+    if (m >= TABLE_MIN_TILT_R(ns)) {
+      t->src[i] = 0;
+      t->r[i] = t->rt[i]; t->r_sd[i] = t->rt_sd[i];
+      t->dc[i] = dmean; t->dc_sd[i] = dsd;
+    } else {
+      t->src[i] = 1;
+      t->r[i] = t->rp[i]; t->r_sd[i] = t->rp_sd[i];
+      t->dc[i] = t->c[i] - t->rp[i];
+      t->dc_sd[i] = sqrt(t->c_sd[i] * t->c_sd[i] + t->rp_sd[i] * t->rp_sd[i]);
+    }
   }
   free(a); free(b); free(d);
 }
 
 static void table_free(table *t) {
   free(t->c); free(t->c_sd); free(t->r); free(t->r_sd); free(t->dc); free(t->dc_sd); free(t->rp); free(t->rp_sd);
-  free(t->nt); free(t->nr);
+  free(t->rt); free(t->rt_sd); free(t->nt); free(t->ntr); free(t->nr); free(t->src);
 }
 
 static saren_status write_output(const cli_args *a, const dem_opts *o, const saren_tilt_def *t, int with_repose,
@@ -179,13 +198,19 @@ static saren_status write_output(const cli_args *a, const dem_opts *o, const sar
   TRY(saren_nc_def_var(nc, "seed", 'i', 1, dr, "1", "random seed (GSL mt19937), the same for every volume", NULL));
   V1("theta_c", "degree", "critical angle from the tilt scene (mean over valid runs)");
   V1("theta_c_sd", "degree", "critical angle spread (sample standard deviation over runs)");
-  V1("theta_r", "degree", "angle of repose from the tilt scene (mean over valid runs)");
-  V1("theta_r_sd", "degree", "tilt angle of repose spread (sample standard deviation over runs)");
-  V1("theta_c_minus_theta_r", "degree", "critical minus repose angle from the tilt scene (mean of per-run differences)");
-  V1("theta_c_minus_theta_r_sd", "degree", "spread of the per-run differences");
+  V1("theta_r", "degree", "angle of repose: tilt deposit where unconfined (theta_r_source 0), else repose scene (1)");
+  V1("theta_r_sd", "degree", "angle of repose spread (sample standard deviation over runs)");
+  TRY(saren_nc_def_var(nc, "theta_r_source", 'b', 1, dv, NULL, "scene theta_r comes from", NULL));
+  TRY(saren_nc_att_bytes(nc, "theta_r_source", "flag_values", 2, fv));
+  TRY(saren_nc_att_text(nc, "theta_r_source", "flag_meanings", "tilt_deposit repose_scene"));
+  V1("theta_r_tilt", "degree", "angle of repose from unconfined tilt deposits (mean)");
+  V1("theta_r_tilt_sd", "degree", "spread of theta_r_tilt");
+  V1("theta_c_minus_theta_r", "degree", "critical minus repose angle (per-run differences if theta_r_source = 0, else difference of the means)");
+  V1("theta_c_minus_theta_r_sd", "degree", "spread of theta_c_minus_theta_r (per-run, or the two spreads in quadrature)");
   V1("theta_r_repose", "degree", "angle of repose from the repose (box collapse) scene (mean over valid runs)");
   V1("theta_r_repose_sd", "degree", "repose-scene angle of repose spread (sample standard deviation)");
-  TRY(saren_nc_def_var(nc, "n_valid", 'i', 1, dv, "1", "valid tilt runs per volume", NULL));
+  TRY(saren_nc_def_var(nc, "n_valid", 'i', 1, dv, "1", "valid tilt runs per volume (theta_c)", NULL));
+  TRY(saren_nc_def_var(nc, "n_valid_theta_r_tilt", 'i', 1, dv, "1", "tilt runs with an unconfined deposit per volume", NULL));
   TRY(saren_nc_def_var(nc, "n_valid_repose", 'i', 1, dv, "1", "valid repose runs per volume", NULL));
   V2("theta_c_run", "degree", "critical angle per run (tilt)");
   V2("theta_r_run", "degree", "angle of repose per run (tilt)");
@@ -195,6 +220,7 @@ static saren_status write_output(const cli_args *a, const dem_opts *o, const sar
   V2("wall_time_repose_run", "s", "wall-clock time per repose run");
   F2("valid_run", "tilt run counted (finished, settled, at rest, no grain lost)", "excluded valid");
   F2("failed_run", "tilt layer failed below tilt_max", "did_not_fail failed");
+  F2("confined_run", "tilt deposit fills the box corner (bed > 45 degree at failure): theta_r_run a lower bound", "free confined");
   F2("valid_repose_run", "repose run counted (finished, settled, at rest, no grain lost)", "excluded valid");
   F2("flowed_repose_run", "repose pile flowed", "did_not_flow flowed");
   TRY(tilt_write_attributes(nc, o, t));
@@ -207,10 +233,10 @@ static saren_status write_output(const cli_args *a, const dem_opts *o, const sar
   {
     size_t m = (size_t)nv * ns;
     double *d[6];
-    signed char *b[4];
+    signed char *b[5];
     int *seed = malloc((size_t)ns * sizeof *seed), *run = malloc((size_t)ns * sizeof *run);
     for (int q = 0; q < 6; q++) d[q] = malloc(m * sizeof(double));
-    for (int q = 0; q < 4; q++) b[q] = calloc(m, 1);
+    for (int q = 0; q < 5; q++) b[q] = calloc(m, 1);
     for (int k = 0; k < ns; k++) { seed[k] = o->seed + k; run[k] = k; }
     for (size_t q = 0; q < m; q++) {
       const tilt_rec *x = &tr[q];
@@ -222,10 +248,12 @@ static saren_status write_output(const cli_args *a, const dem_opts *o, const sar
       d[4][q] = x->done ? x->wall : NAN;
       d[5][q] = y->done ? y->wall : NAN;
       b[0][q] = (signed char)tilt_ok(x); b[1][q] = (signed char)x->failed;
-      b[2][q] = (signed char)repose_ok(y); b[3][q] = (signed char)y->flowed;
+      b[2][q] = (signed char)repose_ok(y); b[3][q] = (signed char)y->flowed; b[4][q] = (signed char)x->confined;
     }
     const char *n2[] = {"theta_c_run", "theta_r_run", "theta_c_bed_run", "theta_r_repose_run", "wall_time_run", "wall_time_repose_run"};
-    const char *nb[] = {"valid_run", "failed_run", "valid_repose_run", "flowed_repose_run"};
+    const char *nb[] = {"valid_run", "failed_run", "valid_repose_run", "flowed_repose_run", "confined_run"};
+    signed char *srcb = malloc((size_t)nv);
+    for (int i = 0; i < nv; i++) srcb[i] = (signed char)tb->src[i];
     if (!(st = saren_nc_put_double(nc, "volume", vols)) && !(st = saren_nc_put_int(nc, "run", run)) &&
         !(st = saren_nc_put_int(nc, "seed", seed)) && !(st = saren_nc_put_double(nc, "theta_c", tb->c)) &&
         !(st = saren_nc_put_double(nc, "theta_c_sd", tb->c_sd)) && !(st = saren_nc_put_double(nc, "theta_r", tb->r)) &&
@@ -236,10 +264,15 @@ static saren_status write_output(const cli_args *a, const dem_opts *o, const sar
         !(st = saren_nc_put_double(nc, "theta_r_repose_sd", tb->rp_sd)) && !(st = saren_nc_put_int(nc, "n_valid", tb->nt)) &&
         !(st = saren_nc_put_int(nc, "n_valid_repose", tb->nr))) {
       for (int q = 0; q < 6 && !st; q++) st = saren_nc_put_double(nc, n2[q], d[q]);
-      for (int q = 0; q < 4 && !st; q++) st = saren_nc_put_byte(nc, nb[q], b[q]);
+      for (int q = 0; q < 5 && !st; q++) st = saren_nc_put_byte(nc, nb[q], b[q]);
+      if (!st) st = saren_nc_put_byte(nc, "theta_r_source", srcb);
+      if (!st) st = saren_nc_put_double(nc, "theta_r_tilt", tb->rt);
+      if (!st) st = saren_nc_put_double(nc, "theta_r_tilt_sd", tb->rt_sd);
+      if (!st) st = saren_nc_put_int(nc, "n_valid_theta_r_tilt", tb->ntr);
     }
+    free(srcb);
     for (int q = 0; q < 6; q++) free(d[q]);
-    for (int q = 0; q < 4; q++) free(b[q]);
+    for (int q = 0; q < 5; q++) free(b[q]);
     free(seed); free(run);
     if (st) goto fail;
   }
@@ -350,9 +383,9 @@ int cmd_calibrate(const cli_args *a) {
       saren_tilt_result r;
       saren_status s = saren_tilt_run(&d, &r, &e);
       tilt_rec *x = &tr[jb.iv * ns + jb.k];
-      *x = (tilt_rec){1, (int)s, r.failed, r.at_rest, r.settled, r.lost, r.slips, r.theta_c, r.theta_r, r.theta_c_bed, r.wall_time};
-      snprintf(line, sizeof line, "tilt %d %d %.17g %d %.17g %.17g %.17g %d %d %d %d %d %.6g\n", jb.iv, jb.k, V, (int)s,
-               r.theta_c, r.theta_r, r.theta_c_bed, r.failed, r.at_rest, r.settled, r.lost, r.slips, r.wall_time);
+      *x = (tilt_rec){1, (int)s, r.failed, r.at_rest, r.settled, r.lost, r.slips, r.confined, r.theta_c, r.theta_r, r.theta_c_bed, r.wall_time};
+      snprintf(line, sizeof line, "tilt %d %d %.17g %d %.17g %.17g %.17g %d %d %d %d %d %d %.6g\n", jb.iv, jb.k, V, (int)s,
+               r.theta_c, r.theta_r, r.theta_c_bed, r.failed, r.at_rest, r.settled, r.lost, r.slips, r.confined, r.wall_time);
       saren_tilt_result_free(&r);
     } else {
       saren_repose_def d = o.def;
@@ -376,8 +409,9 @@ int cmd_calibrate(const cli_args *a) {
       if (jb.kind == 0) {
         const tilt_rec *x = &tr[jb.iv * ns + jb.k];
         if (x->status) printf("V = %-9.4g seed %lu tilt:   FAILED: %s\n", V, seed, e.msg);
-        else printf("V = %-9.4g seed %lu tilt:   theta_c = %6.2f, theta_r = %6.2f deg%s%s (%.0f s)\n", V, seed, x->theta_c,
-                    x->theta_r, x->failed ? "" : " did not fail", tilt_ok(x) ? "" : " EXCLUDED", x->wall);
+        else printf("V = %-9.4g seed %lu tilt:   theta_c = %6.2f, theta_r = %6.2f deg%s%s%s (%.0f s)\n", V, seed, x->theta_c,
+                    x->theta_r, x->failed ? "" : " did not fail", x->confined ? " (confined: theta_r a lower bound)" : "",
+                    tilt_ok(x) ? "" : " EXCLUDED", x->wall);
       } else {
         const repose_rec *y = &rr[jb.iv * ns + jb.k];
         if (y->status) printf("V = %-9.4g seed %lu repose: FAILED: %s\n", V, seed, e.msg);
@@ -397,13 +431,13 @@ int cmd_calibrate(const cli_args *a) {
   fclose(jf);
   table tb;
   table_build(&tb, nv, ns, tr, rr);
-  printf("\n%-10s %16s %16s %16s %16s %8s\n", "V [m^3]", "theta_c [deg]", "theta_r [deg]", "th_c-th_r [deg]",
-         "repose th_r", "valid");
+  printf("\n%-10s %16s %16s %16s %16s %16s %s\n", "V [m^3]", "theta_c [deg]", "theta_r [deg]", "th_c-th_r [deg]",
+         "tilt th_r", "repose th_r", "valid: tilt c, tilt r, repose; theta_r from");
   int nfail = 0;
   for (int i = 0; i < nv; i++) {
-    printf("%-10.4g %7.2f +- %5.2f %7.2f +- %5.2f %7.2f +- %5.2f %7.2f +- %5.2f %3d/%-3d %d/%d\n", vols.v[i], tb.c[i],
-           tb.c_sd[i], tb.r[i], tb.r_sd[i], tb.dc[i], tb.dc_sd[i], tb.rp[i], tb.rp_sd[i], tb.nt[i], ns, tb.nr[i],
-           with_repose ? ns : 0);
+    printf("%-10.4g %7.2f +- %5.2f %7.2f +- %5.2f %7.2f +- %5.2f %7.2f +- %5.2f %7.2f +- %5.2f %d/%d/%d of %d; %s\n",
+           vols.v[i], tb.c[i], tb.c_sd[i], tb.r[i], tb.r_sd[i], tb.dc[i], tb.dc_sd[i], tb.rt[i], tb.rt_sd[i], tb.rp[i],
+           tb.rp_sd[i], tb.nt[i], tb.ntr[i], tb.nr[i], ns, tb.src[i] ? "repose" : "tilt");
     for (int k = 0; k < ns; k++) nfail += tr[i * ns + k].status != 0 || (with_repose && rr[i * ns + k].status != 0);
   }
   int rc = 0;

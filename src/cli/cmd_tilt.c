@@ -86,11 +86,16 @@ saren_status tilt_write_attributes(saren_nc *nc, const dem_opts *o, const saren_
 /* statistics over valid runs */
 typedef struct tilt_stats {
   double c_mean, c_sd, r_mean, r_sd, dc_mean, dc_sd;
-  int nvalid, nstood, nflag, nfail;
+  int nvalid, nvalid_r, nconf, nstood, nflag, nfail;
 } tilt_stats;
 
-static int tilt_valid(saren_status st, const saren_tilt_result *r) {
-  return st == SAREN_OK && r->settled && r->at_rest && r->lost == 0 && isfinite(r->theta_c) && isfinite(r->theta_r);
+/* theta_c counts if the run finished, settled, came to rest and lost no grain;
+ * theta_r (and theta_c - theta_r) also needs an unconfined, measurable deposit */
+static int tilt_valid_c(saren_status st, const saren_tilt_result *r) {
+  return st == SAREN_OK && r->settled && r->at_rest && r->lost == 0 && isfinite(r->theta_c);
+}
+static int tilt_valid_r(saren_status st, const saren_tilt_result *r) {
+  return tilt_valid_c(st, r) && !r->confined && isfinite(r->theta_r);
 }
 
 static void mean_sd(const double *v, int n, double *mean, double *sd) {
@@ -106,16 +111,17 @@ static tilt_stats tilt_summary(const saren_tilt_result *res, const saren_status 
   double *c = malloc((size_t)n * sizeof *c), *r = malloc((size_t)n * sizeof *r), *dc = malloc((size_t)n * sizeof *dc);
   for (int k = 0; k < n; k++) {
     if (status[k] != SAREN_OK) { t.nfail++; continue; }
-    if (!tilt_valid(status[k], &res[k])) { t.nflag++; continue; }
+    if (!tilt_valid_c(status[k], &res[k])) { t.nflag++; continue; }
     if (!res[k].failed) t.nstood++;
-    c[t.nvalid] = res[k].theta_c;
-    r[t.nvalid] = res[k].theta_r;
-    dc[t.nvalid] = res[k].theta_c - res[k].theta_r;
-    t.nvalid++;
+    c[t.nvalid++] = res[k].theta_c;
+    if (!tilt_valid_r(status[k], &res[k])) { t.nconf++; continue; }
+    r[t.nvalid_r] = res[k].theta_r;
+    dc[t.nvalid_r] = res[k].theta_c - res[k].theta_r;
+    t.nvalid_r++;
   }
   mean_sd(c, t.nvalid, &t.c_mean, &t.c_sd);
-  mean_sd(r, t.nvalid, &t.r_mean, &t.r_sd);
-  mean_sd(dc, t.nvalid, &t.dc_mean, &t.dc_sd);
+  mean_sd(r, t.nvalid_r, &t.r_mean, &t.r_sd);
+  mean_sd(dc, t.nvalid_r, &t.dc_mean, &t.dc_sd);
   free(c); free(r); free(dc);
   return t;
 }
@@ -145,6 +151,7 @@ static saren_status write_output(const cli_args *a, const dem_opts *o, const sar
   DVAR("theta_r", "degree", "angle of repose: free-surface angle of the deposit at rest after the failure (tilt_max if no failure)");
   DVAR("theta_c_bed", "degree", "bed inclination at failure");
   DVAR("surface_tilt0", "degree", "settled free surface relative to the bed before tilting");
+  DVAR("max_precursor", "1", "largest mean downslope displacement of a precursor slip in mean diameters");
   DVAR("layer_thickness", "1", "settled layer thickness above the bed top in mean diameters");
   DVAR("displacement", "1", "mean downslope displacement of the layer at the end in mean diameters");
   DVAR("wall_time", "s", "wall-clock time of the run");
@@ -161,6 +168,7 @@ static saren_status write_output(const cli_args *a, const dem_opts *o, const sar
   FLAG("failed", "layer failed below tilt_max", "did_not_fail failed");
   FLAG("at_rest", "at rest before the time limit", "not_at_rest at_rest");
   FLAG("settled", "layer settled before the fall's time limit", "not_settled settled");
+  FLAG("confined", "failed with the bed steeper than 45 degree: deposit fills the box corner, theta_r a lower bound", "free confined");
   if (grains) {
     const char *nm[] = {"x", "y", "radius"}, *ln[] = {"final grain centre along the bed", "final grain centre normal to the bed (floor at 0)", "grain radius"};
     for (int q = 0; q < 3; q++) {
@@ -183,32 +191,34 @@ static saren_status write_output(const cli_args *a, const dem_opts *o, const sar
   TRY(saren_nc_att_double(nc, NULL, "theta_c_minus_theta_r_mean", ts->dc_mean));
   TRY(saren_nc_att_double(nc, NULL, "theta_c_minus_theta_r_sd", ts->dc_sd));
   TRY(saren_nc_att_int(nc, NULL, "valid_runs", ts->nvalid));
+  TRY(saren_nc_att_int(nc, NULL, "valid_runs_theta_r", ts->nvalid_r));
   TRY(saren_nc_enddef(nc));
   {
-    enum { NV = 14 };
+    enum { NV = 15 };
     double *d[NV];
     int *iv[5];
-    signed char *b[3];
+    signed char *b[4];
     for (int q = 0; q < NV; q++) d[q] = malloc((size_t)n * sizeof(double));
     for (int q = 0; q < 5; q++) iv[q] = malloc((size_t)n * sizeof(int));
-    for (int q = 0; q < 3; q++) b[q] = malloc((size_t)n);
+    for (int q = 0; q < 4; q++) b[q] = malloc((size_t)n);
     for (int k = 0; k < n; k++) {
       const saren_tilt_result *r = &res[k];
       int ok = status[k] == SAREN_OK;
       double v[NV] = {ok ? r->theta_c : NAN, ok ? r->theta_r : NAN, ok ? r->theta_c_bed : NAN, r->surface_tilt0,
                       r->layer_thickness, r->disp_final, r->wall_time, r->settle_time, r->tilt_time, r->hold_time,
-                      r->flow_time, r->max_overlap, r->bed_max_move, (double)r->particle_steps};
+                      r->flow_time, r->max_overlap, r->bed_max_move, (double)r->particle_steps, r->max_precursor};
       for (int q = 0; q < NV; q++) d[q][k] = v[q];
       iv[0][k] = k; iv[1][k] = o->seed + k; iv[2][k] = r->slips; iv[3][k] = r->lost; iv[4][k] = r->surface_bins;
       b[0][k] = (signed char)r->failed; b[1][k] = (signed char)r->at_rest; b[2][k] = (signed char)r->settled;
+      b[3][k] = (signed char)r->confined;
     }
     const char *dn[NV] = {"theta_c", "theta_r", "theta_c_bed", "surface_tilt0", "layer_thickness", "displacement",
                           "wall_time", "settle_time", "tilt_time", "hold_time", "flow_time", "max_overlap",
-                          "bed_max_move", "particle_steps"};
-    const char *in[5] = {"run", "seed", "slips", "lost", "surface_bins"}, *bn[3] = {"failed", "at_rest", "settled"};
+                          "bed_max_move", "particle_steps", "max_precursor"};
+    const char *in[5] = {"run", "seed", "slips", "lost", "surface_bins"}, *bn[4] = {"failed", "at_rest", "settled", "confined"};
     for (int q = 0; q < NV && !st; q++) st = saren_nc_put_double(nc, dn[q], d[q]);
     for (int q = 0; q < 5 && !st; q++) st = saren_nc_put_int(nc, in[q], iv[q]);
-    for (int q = 0; q < 3 && !st; q++) st = saren_nc_put_byte(nc, bn[q], b[q]);
+    for (int q = 0; q < 4 && !st; q++) st = saren_nc_put_byte(nc, bn[q], b[q]);
     if (!st && grains) {
       size_t m = (size_t)n * maxg;
       double *gx = malloc(m * sizeof *gx), *gy = malloc(m * sizeof *gy), *gr = malloc(m * sizeof *gr);
@@ -226,7 +236,7 @@ static saren_status write_output(const cli_args *a, const dem_opts *o, const sar
     }
     for (int q = 0; q < NV; q++) free(d[q]);
     for (int q = 0; q < 5; q++) free(iv[q]);
-    for (int q = 0; q < 3; q++) free(b[q]);
+    for (int q = 0; q < 4; q++) free(b[q]);
     if (st) goto fail;
   }
 #undef TRY
@@ -285,10 +295,12 @@ int cmd_tilt(const cli_args *a) {
         printf("seed %lu: FAILED: %s\n", d.seed, errs[k].msg);
       else
         printf("seed %lu: theta_c = %6.2f deg (bed %.2f), theta_r = %6.2f deg, theta_c - theta_r = %5.2f deg%s%s%s%s; "
-               "%d precursor slips; %d grains (+%d glued), layer %.1f d; displacement %.2f d; wall %.1f s\n",
+               "%s%d precursor slips (largest %.3f d); %d grains (+%d glued), layer %.1f d; displacement %.2f d; wall %.1f s\n",
                d.seed, r->theta_c, r->theta_c_bed, r->theta_r, r->theta_c - r->theta_r,
                r->failed ? "" : " DID NOT FAIL by tilt.max", r->at_rest ? "" : " NOT AT REST by run.flow_time_max",
-               r->settled ? "" : " NOT SETTLED", r->lost ? " GRAINS LOST" : "", r->slips, r->n_mobile, r->n_bed,
+               r->settled ? "" : " NOT SETTLED", r->lost ? " GRAINS LOST" : "",
+               r->confined ? " (CONFINED: bed > 45 deg at failure, the deposit fills the box corner: theta_r a lower bound) " : "",
+               r->slips, r->max_precursor, r->n_mobile, r->n_bed,
                r->layer_thickness, r->disp_final, r->wall_time);
       fflush(stdout);
       if (cli_is_tty()) {
@@ -301,8 +313,8 @@ int cmd_tilt(const cli_args *a) {
   if (cli_is_tty()) cli_progress_end();
   tilt_stats ts = tilt_summary(res, status, o.seeds);
   printf("theta_c = %.2f +- %.2f deg, theta_r = %.2f +- %.2f deg, theta_c - theta_r = %.2f +- %.2f deg "
-         "(mean +- sd over %d valid of %d seeds",
-         ts.c_mean, ts.c_sd, ts.r_mean, ts.r_sd, ts.dc_mean, ts.dc_sd, ts.nvalid, o.seeds);
+         "(mean +- sd over %d valid of %d seeds; theta_r over %d unconfined",
+         ts.c_mean, ts.c_sd, ts.r_mean, ts.r_sd, ts.dc_mean, ts.dc_sd, ts.nvalid, o.seeds, ts.nvalid_r);
   if (ts.nstood) printf("; %d did not fail, counted as tilt.max", ts.nstood);
   if (ts.nflag) printf("; %d EXCLUDED: not settled, not at rest, grains lost or no surface", ts.nflag);
   if (ts.nfail) printf("; %d FAILED", ts.nfail);

@@ -16,6 +16,11 @@
 #define TILT_WALL_MARGIN 2.0
 /* ... and bins where the deposit is thinner than this many d_mean over the bed */
 #define TILT_MIN_DEPOSIT 1.5
+/* above this bed inclination at failure the downslope wall (at 90 - theta to
+ * the horizontal) is less steep than the bed: the run-out fills the corner of
+ * the box as a basin, and the deposit's surface angle is only a lower bound
+ * of theta_r (docs/tilt.md) */
+#define TILT_CONFINED_BED 45.0
 /* fewer surface bins than this: theta_r unmeasurable (NaN) */
 #define TILT_MIN_BINS 5
 
@@ -125,6 +130,63 @@ static int surface_fit(const saren_grains *g, double x0, double x1, double bin, 
     *rms = sqrt(r2 / n);
   }
   free(top); free(topr);
+  return n;
+}
+
+/* Free-surface angle to the horizontal [deg] in the gravity frame, for any
+ * inclination theta (deg): grain centres p map to X = p.h (horizontal,
+ * downslope), Y = p.u (up), h = (cos, sin), u = (-sin, cos). The surface is
+ * the highest mobile grain centre per X-bin of width `bin`; a bin is left out
+ * if that grain lies within `margin` of an end wall (bed x in [0, L]) or its
+ * top is less than min_dep above bed_top (a remnant lying on the bed, or the
+ * bed itself). Least squares Y = a + b X; angle = -atan(b). Returns the bins
+ * used (angle NaN below 2). */
+static int surface_angle(const saren_grains *g, double theta_deg, double L, double margin, double bin, double bed_top,
+                         double min_dep, double *angle, double *rms) {
+  const double th = theta_deg / DEG, c = cos(th), s = sin(th);
+  double X0 = INFINITY, X1 = -INFINITY;
+  for (int i = 0; i < g->n; i++) {
+    if (g->fixed[i]) continue;
+    double X = g->x[i] * c + g->y[i] * s;
+    if (X < X0) X0 = X;
+    if (X > X1) X1 = X;
+  }
+  *angle = *rms = NAN;
+  if (!(X1 > X0)) return 0;
+  int nb = (int)floor((X1 - X0) / bin) + 1;
+  int *top = malloc((size_t)nb * sizeof *top);
+  if (!top) return 0;
+  for (int b = 0; b < nb; b++) top[b] = -1;
+  double *Y = malloc((size_t)g->n * sizeof *Y), *Xg = malloc((size_t)g->n * sizeof *Xg);
+  if (!Y || !Xg) { free(top); free(Y); free(Xg); return 0; }
+  for (int i = 0; i < g->n; i++) {
+    if (g->fixed[i]) continue;
+    Xg[i] = g->x[i] * c + g->y[i] * s;
+    Y[i] = -g->x[i] * s + g->y[i] * c;
+    int b = (int)floor((Xg[i] - X0) / bin);
+    if (b >= nb) b = nb - 1;
+    if (top[b] < 0 || Y[i] > Y[top[b]]) top[b] = i;
+  }
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (int b = 0; b < nb; b++) {
+    int i = top[b];
+    if (i < 0 || g->x[i] < margin || g->x[i] > L - margin || g->y[i] + g->r[i] - bed_top < min_dep) { top[b] = -1; continue; }
+    sx += Xg[i]; sy += Y[i]; sxx += Xg[i] * Xg[i]; sxy += Xg[i] * Y[i];
+    n++;
+  }
+  if (n >= 2) {
+    double den = n * sxx - sx * sx, bb = (n * sxy - sx * sy) / den, aa = (sy - bb * sx) / n, r2 = 0.0;
+    for (int b = 0; b < nb; b++) {
+      int i = top[b];
+      if (i < 0) continue;
+      double e = Y[i] - (aa + bb * Xg[i]);
+      r2 += e * e;
+    }
+    *angle = -atan(bb) * DEG;
+    *rms = sqrt(r2 / n);
+  }
+  free(top); free(Y); free(Xg);
   return n;
 }
 
@@ -240,7 +302,7 @@ saren_status saren_tilt_run(const saren_tilt_def *d, saren_tilt_result *res, sar
   saren_grains gr = saren_world_grains(w);
   for (int i = 0; i < gr.n; i++) { x_start[gr.id[i]] = gr.x[i]; y_start[gr.id[i]] = gr.y[i]; }
   const double fx0 = TILT_WALL_MARGIN * dmax, fx1 = L - TILT_WALL_MARGIN * dmax;
-  double slope, rms, mean_h;
+  double slope = NAN, rms = NAN, mean_h = 0.0;
   surface_fit(&gr, fx0, fx1, dmax, bed_top, TILT_MIN_DEPOSIT * dmean, &slope, &rms, &mean_h);
   res->surface_tilt0 = atan(slope) * DEG;
   res->layer_thickness = mean_h / dmean;
@@ -262,8 +324,8 @@ saren_status saren_tilt_run(const saren_tilt_def *d, saren_tilt_result *res, sar
       /* a slip: hold the inclination; it is the failure if the layer moves
        * d_fail (mean, from the chunk before the trigger) before it stops */
       const double disp0 = disp_prev, th0 = s.time;
-      surface_fit(&gr, fx0, fx1, dmax, bed_top, TILT_MIN_DEPOSIT * dmean, &slope, &rms, &mean_h);
-      const double slope_trig = slope;
+      double angle_trig;
+      surface_angle(&gr, theta, L, fx0, dmax, bed_top, TILT_MIN_DEPOSIT * dmean, &angle_trig, &rms);
       double still = 0.0;
       int stopped = 0;
       for (;;) {
@@ -271,16 +333,19 @@ saren_status saren_tilt_run(const saren_tilt_def *d, saren_tilt_result *res, sar
         s = saren_world_get_stats(w);
         gr = saren_world_grains(w);
         disp = mean_displacement(&gr, x_start);
-        if (disp - disp0 >= d_fail) { res->failed = 1; res->surface_tilt_c = atan(slope_trig) * DEG; break; }
+        if (disp - disp0 >= d_fail) { res->failed = 1; res->theta_c = angle_trig; break; }
         if (s.max_speed < v_rest) still += chunk_t;
         else still = 0.0;
         if (still >= hold) { stopped = 1; break; }
-        if (s.time - th0 >= d->flow_time_max) { res->failed = 1; res->surface_tilt_c = atan(slope_trig) * DEG; break; }
+        if (s.time - th0 >= d->flow_time_max) { res->failed = 1; res->theta_c = angle_trig; break; }
         if (d->progress && (++chunks % 50) == 0) d->progress(d->progress_user, 1, theta);
       }
       hold_time += s.time - th0;
       if (res->failed) break;
-      if (stopped) res->slips++;
+      if (stopped) {
+        res->slips++;
+        if ((disp - disp0) / dmean > res->max_precursor) res->max_precursor = (disp - disp0) / dmean;
+      }
     }
     disp_prev = disp;
     if (theta >= d->tilt_max) break;
@@ -292,15 +357,18 @@ saren_status saren_tilt_run(const saren_tilt_def *d, saren_tilt_result *res, sar
   res->tilt_time = saren_world_get_stats(w).time - t_tilt0;
   res->hold_time = hold_time;
   res->theta_c_bed = theta;
-  res->theta_c = res->failed ? theta - res->surface_tilt_c : theta;
+  if (res->failed) res->surface_tilt_c = theta - res->theta_c;
+  else res->theta_c = theta;
   if (res->failed) {
     /* keep theta_c while the avalanche runs out */
     if ((st = run_to_rest(w, d, 2, d->flow_time_max, v_rest, hold, &res->at_rest, &elapsed, err))) goto done;
     res->flow_time = elapsed;
     gr = saren_world_grains(w);
-    res->surface_bins = surface_fit(&gr, fx0, fx1, dmax, bed_top, TILT_MIN_DEPOSIT * dmean, &slope, &rms, &mean_h);
+    double angle;
+    res->surface_bins = surface_angle(&gr, theta, L, fx0, dmax, bed_top, TILT_MIN_DEPOSIT * dmean, &angle, &rms);
     res->fit_rms = rms;
-    res->theta_r = res->surface_bins >= TILT_MIN_BINS ? theta - atan(slope) * DEG : NAN;
+    res->theta_r = res->surface_bins >= TILT_MIN_BINS ? angle : NAN;
+    res->confined = theta > TILT_CONFINED_BED;
   } else {
     res->at_rest = 1; /* it never slipped by d_fail */
     res->theta_r = d->tilt_max;
