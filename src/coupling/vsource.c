@@ -261,14 +261,14 @@ saren_status saren_vsource_file(saren_vsource *src, const char *path, const char
   }
   if (RH) {
     /* per-sol maximum of the surface RH (depth index 0); sols on the model axis */
-    long s0 = (long)floor(t[0] / SAREN_MARS_SOL_S), s1 = (long)floor(t[nt - 1] / SAREN_MARS_SOL_S);
+    long s0 = (long)floor(t[0] / SAREN_MARS_SOL_S + 1e-9), s1 = (long)floor(t[nt - 1] / SAREN_MARS_SOL_S + 1e-9);
     solmax = calloc((size_t)(s1 - s0 + 1), sizeof *solmax);
     if (!solmax) { st = saren_fail(err, SAREN_ENOMEM, "%s: out of memory", path); goto done; }
     for (size_t i = 0; i < nt; i++) {
-      long s = (long)floor(t[i] / SAREN_MARS_SOL_S) - s0;
+      long s = (long)floor(t[i] / SAREN_MARS_SOL_S + 1e-9) - s0;
       if (RH[i * nd] > solmax[s]) solmax[s] = RH[i * nd];
     }
-    for (size_t i = 0; i < nt; i++) f->humid[i] = solmax[(long)floor(t[i] / SAREN_MARS_SOL_S) - s0] >= rh_min;
+    for (size_t i = 0; i < nt; i++) f->humid[i] = solmax[(long)floor(t[i] / SAREN_MARS_SOL_S + 1e-9) - s0] >= rh_min;
   }
   f->nt = (int)nt;
   f->cur = t[0];

@@ -41,7 +41,7 @@ static saren_status clim_query(void *self, saren_vstate *st, saren_error *err) {
 /* fold the surface RH at the current time into the sol maxima */
 static void sample_rh(clim_src *b) {
   double t = saren_climate_time(b->c), rh = saren_climate_rh_at_depth(b->c, 0.0);
-  long sol = (long)floor(t / SAREN_MARS_SOL_S);
+  long sol = (long)floor(t / SAREN_MARS_SOL_S + 1e-9); /* a time on a sol boundary up to rounding starts the new sol */
   if (sol != b->sol) {
     if (b->rh_max >= b->rh_min) b->humid_pending += SAREN_MARS_SOL_S * (double)(sol - b->sol > 0 ? 1 : 0);
     b->sol = sol;
@@ -99,7 +99,7 @@ saren_status saren_vsource_climate(saren_vsource *src, saren_climate *c, double 
   b->rh_min = rh_min;
   b->sample_dt = sample_dt;
   b->th = NAN;
-  b->sol = (long)floor(saren_climate_time(c) / SAREN_MARS_SOL_S);
+  b->sol = (long)floor(saren_climate_time(c) / SAREN_MARS_SOL_S + 1e-9);
   b->rh_max = saren_climate_rh_at_depth(c, 0.0);
   src->self = b;
   src->advance = clim_advance;

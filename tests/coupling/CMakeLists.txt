@@ -8,3 +8,4 @@ target_link_libraries(coupling_make_table PRIVATE saren)
 add_test(NAME season_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/season_cli.sh ${SAREN_EXE}
          $<TARGET_FILE:coupling_make_table> ${CF_CHECK} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 saren_test(test_climate_binding test_climate_binding.c)
+saren_test(test_vsource_file test_vsource_file.c)
