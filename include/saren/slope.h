@@ -7,8 +7,10 @@
  * h[i] >= 0 (vertical, m); h = 0 is exposed bedrock. The free surface is
  * eta = zb + h. Interface i joins cells i and i+1; its free-surface slope is
  * s_i = (eta_i - eta_{i+1}) / dx (positive downhill), its angle atan(s_i).
- * Only interfaces with sand in the upper cell (h_i > SAREN_SLOPE_HEPS) count
- * as sand slopes: bare bedrock cannot fail.
+ * Only interfaces whose higher cell holds sand (h > SAREN_SLOPE_HEPS) count
+ * as sand slopes, with angle atan|s_i|: bare bedrock cannot fail. Sand moves
+ * from the higher to the lower cell (downslope on an RSL slope; back upslope
+ * only where the surface rises steeply, e.g. the back face of a deposit).
  *
  * Avalanche rule (design §3, table mode; the seed paper's §2, after Liu et
  * al. 2005): a flow starts where a sand slope reaches θc(V); it moves sand
@@ -136,7 +138,8 @@ void saren_slope_free(saren_slope *s);
 saren_status saren_slope_relax(saren_slope *s, double theta_c, double theta_r, int settle, double t,
                                saren_flow *flow, saren_error *err);
 
-/* Steepest sand slope [deg]; -90 if no cell holds sand. *at (may be NULL) = interface index. */
+/* Steepest sand slope [deg] (|angle| of interfaces whose higher cell holds
+ * sand); -90 if there is none. *at (may be NULL) = interface index. */
 double saren_slope_steepest(const saren_slope *s, int *at);
 
 /* Total sand volume [m^3 per m of width] = sum h dx. */

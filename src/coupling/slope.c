@@ -2,6 +2,7 @@
  *
  * Relaxation: interfaces "in motion" (active) move sand from the upper to the
  * lower cell, d = min(h_i, e/2) with excess e = eta_i - eta_{i+1} - dx tan θr,
+ * (from the higher to the lower cell, so deposits can also spread back upslope)
  * which sets the interface exactly to θr when the upper cell has enough sand
  * (otherwise it leaves bare bedrock). A transfer disturbs both neighbouring
  * interfaces, which join the motion if they are steeper than θr. Sweeps
@@ -104,12 +105,19 @@ static inline double surf_slope(const saren_slope *s, int i) {
   return (s->zb[i] + s->h[i] - s->zb[i + 1] - s->h[i + 1]) / s->dx;
 }
 
+/* Slope of interface i as a sand slope: |eta_i - eta_{i+1}| / dx if the higher
+ * cell holds sand, else -inf (bare bedrock, or a flat interface). */
+static inline double sand_slope(const saren_slope *s, int i) {
+  double d = surf_slope(s, i);
+  int hi = d >= 0 ? i : i + 1;
+  return s->h[hi] > SAREN_SLOPE_HEPS ? fabs(d) : -INFINITY;
+}
+
 double saren_slope_steepest(const saren_slope *s, int *at) {
   double best = -INFINITY;
   int bi = -1;
   for (int i = 0; i + 1 < s->n; i++) {
-    if (s->h[i] <= SAREN_SLOPE_HEPS) continue;
-    double sl = surf_slope(s, i);
+    double sl = sand_slope(s, i);
     if (sl > best) { best = sl; bi = i; }
   }
   if (at) *at = bi;
@@ -122,16 +130,20 @@ double saren_slope_volume(const saren_slope *s) {
   return v * s->dx;
 }
 
-/* One transfer attempt at interface i; returns 1 if sand moved. */
+/* One transfer attempt at interface i, from the higher to the lower cell
+ * (downslope, or back upslope where the surface rises steeply to the right,
+ * e.g. the back face of a deposit); returns 1 if sand moved. */
 static inline int transfer(saren_slope *s, int i, double tr, long *count) {
-  double e = (s->zb[i] + s->h[i]) - (s->zb[i + 1] + s->h[i + 1]) - s->dx * tr;
-  if (e <= s->dx * SLOPE_TOL || s->h[i] <= SAREN_SLOPE_HEPS) { s->active[i] = 0; return 0; }
+  double d0 = (s->zb[i] + s->h[i]) - (s->zb[i + 1] + s->h[i + 1]);
+  int from = d0 >= 0 ? i : i + 1, to = d0 >= 0 ? i + 1 : i;
+  double e = fabs(d0) - s->dx * tr;
+  if (e <= s->dx * SLOPE_TOL || s->h[from] <= SAREN_SLOPE_HEPS) { s->active[i] = 0; return 0; }
   double d = 0.5 * e;
-  if (d >= s->h[i]) { d = s->h[i]; s->h[i] = 0.0; }
-  else s->h[i] -= d;
-  s->h[i + 1] += d;
-  s->flux[i] += d;
-  s->flux[i + 1] += d;
+  if (d >= s->h[from]) { d = s->h[from]; s->h[from] = 0.0; }
+  else s->h[from] -= d;
+  s->h[to] += d;
+  s->flux[from] += d;
+  s->flux[to] += d;
   if (i > 0) s->active[i - 1] = 1;
   if (i + 2 < s->n) s->active[i + 1] = 1;
   (*count)++;
@@ -147,7 +159,8 @@ saren_status saren_slope_relax(saren_slope *s, double theta_c, double theta_r, i
   int n = s->n, any = 0;
   double tc = tan((theta_c - TRIGGER_TOL_DEG) * DEG), tr = tan(theta_r * DEG);
   for (int i = 0; i + 1 < n; i++) {
-    int a = s->h[i] > SAREN_SLOPE_HEPS && (settle ? surf_slope(s, i) > tr : surf_slope(s, i) >= tc);
+    double sl = sand_slope(s, i);
+    int a = settle ? sl > tr : sl >= tc;
     s->active[i] = (unsigned char)a;
     any |= a;
   }
@@ -193,8 +206,8 @@ double saren_slope_deposit(saren_slope *s, double dh, double theta_max) {
   int n = s->n;
   /* decide from the slopes before this deposit, so the order of cells does not matter */
   for (int i = 0; i < n; i++) {
-    double up = i > 0 ? surf_slope(s, i - 1) : -INFINITY;
-    double down = i + 1 < n ? surf_slope(s, i) : -INFINITY;
+    double up = i > 0 ? fabs(surf_slope(s, i - 1)) : -INFINITY;
+    double down = i + 1 < n ? fabs(surf_slope(s, i)) : -INFINITY;
     s->flux[i] = (fmax(up, down) < tmax) ? 1.0 : 0.0;
   }
   for (int i = 0; i < n; i++) {

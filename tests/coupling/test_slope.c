@@ -14,6 +14,17 @@
 
 static double max_sand_slope_deg(const saren_slope *s) { return saren_slope_steepest(s, NULL); }
 
+/* steepest sand slope among the interfaces the last flow touched (flux scratch) */
+static double max_moved_slope_deg(const saren_slope *s) {
+  double m = -90;
+  for (int i = 0; i + 1 < s->n; i++) {
+    double d = s->zb[i] + s->h[i] - s->zb[i + 1] - s->h[i + 1];
+    int hi = d >= 0 ? i : i + 1;
+    if ((s->flux[i] > 0 || s->flux[i + 1] > 0) && s->h[hi] > SAREN_SLOPE_HEPS) m = fmax(m, atan(fabs(d) / s->dx) / DEG);
+  }
+  return m;
+}
+
 int main(void) {
   saren_error err = {0};
   /* ---- calibration table ---- */
@@ -126,6 +137,8 @@ int main(void) {
         first_runout);
   CHECK(max_sand_slope_deg(&s) <= 34 + 1e-5, "slopes below the earlier theta_r stay (steepest %.6f)", max_sand_slope_deg(&s));
   CHECK_REL(saren_slope_volume(&s), vol0, 1e-12, "second avalanche conserves sand volume");
+  CHECK(max_moved_slope_deg(&s) <= 30 + 1e-5, "no interface the flow touched is steeper than theta_r = 30: %.8f deg",
+        max_moved_slope_deg(&s));
 
   /* deposition and cover: half of h_cover keeps the track, the full h_cover erases it */
   len = saren_slope_rsl_length(&s, 3.0, 0);
@@ -172,6 +185,29 @@ int main(void) {
   CHECK_NEAR(b.h[ic], H - (b.x[ic] - a) * tan(theta * DEG), 2 * w.dx * tan(theta * DEG), "slope section on the analytic line");
   CHECK_NEAR(max_sand_slope_deg(&b), theta, 1e-4, "wedge surface at theta_r");
   printf("wedge: %ld transfers\n", fl.transfers);
+
+  /* hysteresis: two separate piles on the flat floor, A at 40 deg and B at
+   * 36 deg; theta_c = 38, theta_r = 34: A flows to 34, B is not reached and
+   * stays at 36 (steeper than theta_r, below theta_c) */
+  memset(b.h, 0, (size_t)b.n * sizeof *b.h);
+  for (int i = 0; i < 40; i++) b.h[100 + i] = fmax(0, (40 - i) * w.dx * tan(40 * DEG));
+  for (int i = 0; i < 40; i++) b.h[500 + i] = fmax(0, (40 - i) * w.dx * tan(36 * DEG));
+  for (int i = 60; i < 100; i++) b.h[i] = b.h[199 - i]; /* A symmetric: rising side */
+  for (int i = 460; i < 500; i++) b.h[i] = b.h[999 - i];
+  double vol_ab = saren_slope_volume(&b);
+  saren_slope_relax(&b, 38, 34, 0, 0.0, &fl, &err);
+  double sa = -90, sb = -90;
+  for (int i = 50; i < 300; i++)
+    if (b.h[i] > 0 || b.h[i + 1] > 0) sa = fmax(sa, atan(fabs(b.h[i] - b.h[i + 1]) / w.dx) / DEG);
+  for (int i = 450; i < 700; i++)
+    if (b.h[i] > 0 || b.h[i + 1] > 0) sb = fmax(sb, atan(fabs(b.h[i] - b.h[i + 1]) / w.dx) / DEG);
+  CHECK(fl.volume > 0 && fabs(sa - 34) < 1e-5, "pile A (40 > theta_c 38) flowed to theta_r on both flanks: %.6f deg", sa);
+  CHECK(fabs(sb - 36) < 1e-9, "pile B (36 < theta_c) untouched at %.6f deg although steeper than theta_r 34", sb);
+  CHECK(fl.i_top >= 50 && fl.i_runout < 300, "the flow stays within pile A's reach (cells %d..%d)", fl.i_top, fl.i_runout);
+  int left = -1;
+  for (int i = 0; i < 300; i++) if (b.h[i] > 1e-9) { left = i; break; }
+  CHECK(left < 60, "pile A also spread back upslope (first sand at cell %d, was 60)", left);
+  CHECK_REL(saren_slope_volume(&b), vol_ab, 1e-12, "two piles: volume conserved");
   saren_slope_free(&b);
   saren_calib_free(&cal);
   return check_done();
