@@ -94,9 +94,11 @@ double saren_pile_angle(const double *x, const double *y, int n, double x_at, do
  * under weight and cohesion is F/k ~ 1e-7 m = 4e-4 d at k = 10 N/m, and
  * precursor slips move the layer's mean by < 0.05 d (docs/tilt.md).
  * theta_c is the free surface's angle to the horizontal when the failing slip
- * began (measured like theta_r below), so that theta_c - theta_r is the drop
- * of the same surface; a settled surface is parallel to the bed within about
- * a degree, so theta_c ~ theta_c_bed.
+ * began, theta_c_bed - atan(slope) with the slope of the layer's surface line
+ * in the bed frame (highest grain centre per d_max-wide bin along the bed, the
+ * same bins left out as for theta_r), so that theta_c - theta_r compares two
+ * free-surface angles; a settled surface is parallel to the bed within about a
+ * degree, so theta_c ~ theta_c_bed.
  * theta_r: the held inclination theta_c_bed is kept while the avalanche runs
  * out and stops against the downslope wall (at rest: the repose criterion);
  * theta_r is the angle to the horizontal of the deposit's free surface: a

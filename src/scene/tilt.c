@@ -324,8 +324,9 @@ saren_status saren_tilt_run(const saren_tilt_def *d, saren_tilt_result *res, sar
       /* a slip: hold the inclination; it is the failure if the layer moves
        * d_fail (mean, from the chunk before the trigger) before it stops */
       const double disp0 = disp_prev, th0 = s.time;
-      double angle_trig;
-      surface_angle(&gr, theta, L, fx0, dmax, bed_top, TILT_MIN_DEPOSIT * dmean, &angle_trig, &rms);
+      /* the layer is still intact: its surface line in the bed frame (any tilt) */
+      surface_fit(&gr, fx0, fx1, dmax, bed_top, TILT_MIN_DEPOSIT * dmean, &slope, &rms, &mean_h);
+      const double angle_trig = theta - atan(slope) * DEG;
       double still = 0.0;
       int stopped = 0;
       for (;;) {
