@@ -88,6 +88,8 @@ typedef struct saren_season_def {
   long max_steps;         /* guard against a source that never advances */
   double settle_v;        /* [m^3] the initial sand settles at θr(settle_v) (the wet grains of the last
                            * humid season); NaN: at θr(V(t_start)) */
+  int record_events;      /* 1: a record at every coupling event; 0: only at θc events, flows and
+                           * the regular output times (a diurnal V cycle makes tens of events per sol) */
 } saren_season_def;
 
 void saren_season_def_default(saren_season_def *d);

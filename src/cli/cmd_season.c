@@ -33,6 +33,7 @@ typedef struct season_cfg {
   double settle_volume;
   double rh_min, dep_rate;
   double v_frac, v_abs;
+  int record_events;
   saren_pulse_def pulse;
   double max_age_sols, fade_frac;
   /* ramp source */
@@ -267,6 +268,7 @@ int cmd_season(const cli_args *a) {
       {"deposit.h_cover", SAREN_KEY_DOUBLE, &c.slope.h_cover, 1e-12, 10, NULL, "m", "deposit that erases a track (one dust grain layer)", 0},
       {"coupling.v_frac", SAREN_KEY_DOUBLE, &c.v_frac, 1e-6, 100, NULL, "", "relative change of V that makes an event", 0},
       {"coupling.v_abs", SAREN_KEY_DOUBLE, &c.v_abs, 0, 1e-12, NULL, "m^3", "smallest change of V that makes an event", 0},
+      {"coupling.record_events", SAREN_KEY_BOOL, &c.record_events, 0, 0, NULL, "", "a record at every V-fraction event (else only at theta_c events, flows, output times)", 0},
       {"pulse.min_step", SAREN_KEY_DOUBLE, &c.pulse.min_step, 1e-6, 1e5, NULL, "m", "lengthening that makes a pulse", 0},
       {"pulse.window", SAREN_KEY_DOUBLE, &c.pulse.window, 1e-3, 360, NULL, "deg", "within this Ls window", 0},
       {"pulse.smooth", SAREN_KEY_DOUBLE, &c.pulse.smooth, 0, 90, NULL, "deg", "running-median half-width before detection", 0},
@@ -361,6 +363,7 @@ int cmd_season(const cli_args *a) {
   sd2.q_dep = c.dep_rate / SAREN_MARS_SOL_S;
   sd2.track_max_age = c.max_age_sols * SAREN_MARS_SOL_S;
   sd2.settle_v = c.settle_volume;
+  sd2.record_events = c.record_events;
   if (!isnan(c.start_ls) && c.source == 1) {
     double y = SAREN_MARS_YEAR_S, tl = saren_orbit_time_of_ls(c.start_ls);
     sd2.t_start = src.t_start + fmod(fmod(tl - src.t_start, y) + y, y);

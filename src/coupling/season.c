@@ -16,6 +16,7 @@ void saren_season_def_default(saren_season_def *d) {
   d->track_max_age = 0.0;
   d->max_steps = 10000000;
   d->settle_v = NAN;
+  d->record_events = 1;
 }
 
 void saren_season_out_free(saren_season_out *o) {
@@ -121,14 +122,14 @@ saren_status saren_season_run(const saren_season_def *def, saren_vsource *src, c
     saren_flow flow;
     if ((s = saren_slope_relax(slope, tc, tr, 0, st.t, &flow, err))) return s;
     if (flow.volume > 0 && (s = add_flow(out, &st, &flow, err))) return s;
-    int event = st.crossed != 0;
+    int event = st.crossed != 0, theta_event = 0;
     if (event) {
       out->nevents++;
-      if (theta_thr && st.crossed < 0 && st.v <= v_lo) out->ntheta_events++;
+      if (theta_thr && st.crossed < 0 && st.v <= v_lo) { out->ntheta_events++; theta_event = 1; }
       v_ref = st.v;
     }
     int regular = st.t >= next_out || st.t >= t_end;
-    if (event || regular || flow.volume > 0) {
+    if ((event && (def->record_events || theta_event)) || regular || flow.volume > 0) {
       if ((s = add_rec(out, slope, &st, tc, tr, st.t, def->track_max_age, event, err))) return s;
     }
     if (regular) {
