@@ -1,0 +1,34 @@
+#!/usr/bin/python3
+"""Markdown table of predicted against observed RSL timing from season files
+that `saren compare` has annotated (global attributes compare_*).
+usage: tools/season_table.py runs/out/season_*.nc"""
+import math, sys
+import netCDF4
+
+def fmt(x, sd=None):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "—"
+    s = "%.1f" % x
+    if sd is not None and not math.isnan(sd):
+        s += " ± %.0f" % sd
+    return s
+
+print("| site | onset pred (obs) [diff] | stop pred (obs) [diff] | fade pred (obs) [diff] | pulses pred (obs) | pulse Ls | max length |")
+print("|---|---|---|---|---|---|---|")
+for path in sys.argv[1:]:
+    d = netCDF4.Dataset(path)
+    a = lambda k: float(getattr(d, k, math.nan))
+    if not hasattr(d, "compare_onset_ls_predicted"):
+        print("| %s | not compared (run saren compare %s) | | | | | |" % (getattr(d, "site", path), path))
+        continue
+    cells = []
+    for m in ("onset", "stop", "fade"):
+        cells.append("%s (%s) [%s]" % (fmt(a("compare_%s_ls_predicted" % m)),
+                                       fmt(a("compare_%s_ls_observed" % m), a("compare_%s_ls_observed_sd" % m)),
+                                       fmt(a("compare_%s_ls_difference" % m))))
+    po = int(getattr(d, "compare_pulse_count_observed", -1))
+    pulses = "%d (%s)" % (int(d.compare_pulse_count_predicted), po if po >= 0 else "?")
+    pls = getattr(d, "compare_pulse_ls_predicted", [])
+    pls = ", ".join("%.1f" % x for x in (pls if hasattr(pls, "__len__") else [pls]))
+    print("| %s | %s | %s | %s | %s | %s | %.0f m |" % (d.site, cells[0], cells[1], cells[2], pulses, pls or "—",
+                                                       a("compare_max_rsl_length_predicted")))
