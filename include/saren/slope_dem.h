@@ -59,8 +59,10 @@
 #include "saren/dem.h"
 #include "saren/slope.h"
 
-/* A cell holds sand when its deposit is at least this many mean diameters. */
-#define SAREN_DEM_SAND_D 0.5
+/* A cell holds sand when its deposit is at least this many mean diameters (as the
+ * tilt scene's 1.5 d_mean: a monolayer caught in the glued bed's dimples, ~0.9 d,
+ * is roughness, not a sand slope). */
+#define SAREN_DEM_SAND_D 1.5
 
 typedef struct saren_slope_dem_def {
   saren_world_def world;   /* contact and bridge parameters (k, mu, ...); gravity, dt, sleep set below */
@@ -84,6 +86,8 @@ typedef struct saren_slope_dem_def {
   double settle_time_max;  /* [s] limit of the initial settling; 10 */
   double relax_time_max;   /* [s] limit of one relaxation; 5 */
   double reserve;          /* extra capacity for deposited grains, fraction of `grains`; 0.2 */
+  int relax_every;         /* season: 1 relax at every V event; 0 (default) only when V is below the
+                            * driest V the strip has stood at since it last changed (flow, deposit) */
   double rho_bulk;         /* [kg m^-3] view: mass per site-equivalent volume (as table mode) */
   double h_cover;          /* [m] view: deposit that erases a track (as table mode) */
 } saren_slope_dem_def;
@@ -117,6 +121,7 @@ typedef struct saren_slope_dem_stats {
   int n_mobile, n_bed;    /* grains now */
   int n_generated, n_inserted, n_left, n_lost; /* mobile grains generated, deposited later, left over the end, lost (error) */
   long relaxations, not_at_rest;
+  long skipped;           /* season: V events without a relaxation (V not below the strip's driest V) */
   double sim_time, cpu_time, settle_cpu; /* [s] totals; settle_cpu: the initial settling */
   long particle_steps;    /* integrated mobile grain-steps */
   long mobile_sleeping;   /* mobile grain-steps skipped by sleeping */
@@ -162,8 +167,12 @@ double saren_slope_dem_volume(const saren_slope_dem *s);
 
 /* Season in DEM mode (the same records and flow events as saren_season_run):
  * events when V changed by v_frac/v_abs and, if cal != NULL, when θc(V) of the
- * table falls to the strip's measured steepest slope; the strip relaxes at
- * every event and after grains were deposited (regular outputs only record).
+ * table falls to the strip's measured steepest slope; the strip relaxes at an
+ * event where V is below the driest V it has stood at since it last changed
+ * (every event with relax_every) and after grains were deposited; regular
+ * outputs only record. Skipping wetter events assumes that grains at rest at
+ * some V stay at rest at any larger V (cohesion grows with V: seed paper
+ * Fig. 2); it is what makes a diurnal V cycle affordable.
  * theta_c/theta_r of the records come from cal (NaN without one): the DEM's
  * own angles are emergent. Initial settling: relax (no tracks) at settle_v or
  * V(t_start). */

@@ -103,6 +103,7 @@ int saren_slope_dem_keys(saren_slope_dem_def *d, saren_key *k) {
   K("dem.sleep_time", SAREN_KEY_DOUBLE, &d->sleep_time, 0, 1e4, "sqrt(d/g)", "... after this long");
   K("dem.settle_time_max", SAREN_KEY_DOUBLE, &d->settle_time_max, 1e-3, 1e4, "s", "limit of the initial wet settling");
   K("dem.relax_time_max", SAREN_KEY_DOUBLE, &d->relax_time_max, 1e-3, 1e4, "s", "limit of one relaxation (counted if hit)");
+  K("dem.relax_every", SAREN_KEY_BOOL, &d->relax_every, 0, 0, "", "relax at every V event (default: only when V falls below the driest V the unchanged strip stood at)");
   K("dem.reserve", SAREN_KEY_DOUBLE, &d->reserve, 0, 10, "", "capacity for deposited grains, fraction of dem.grains");
 #undef K
   return n;
@@ -630,7 +631,7 @@ saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *sr
   if ((s = saren_slope_dem_relax(dem, vs, st.t, 1, &flow, err))) return s;
   double tc = cal ? saren_calib_theta_c(cal, st.v) : NAN, tr = cal ? saren_calib_theta_r(cal, st.v) : NAN;
   if ((s = dem_add_rec(out, dem, &st, tc, tr, def->track_max_age, 0, err))) return s;
-  double v_ref = st.v, next_out = t0 + def->output_dt;
+  double v_ref = st.v, next_out = t0 + def->output_dt, v_floor = vs;
   long steps = 0;
   while (st.t < t_end) {
     if (++steps > def->max_steps)
@@ -659,19 +660,25 @@ saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *sr
       if (inserted < 0) return err ? err->status : SAREN_ESTATE;
       out->deposited = dem->st.deposited;
     }
-    int event = st.crossed != 0;
+    int event = st.crossed != 0, theta_event = 0;
     memset(&flow, 0, sizeof flow);
-    if (event || inserted > 0) {
+    /* relax at events (and after deposition); with relax_every = 0 only where V is below the
+     * driest V this strip (unchanged since) has already stood at: wetter grains hold more */
+    int drier = !(st.v >= v_floor);
+    if ((event && (dem->def.relax_every || drier)) || inserted > 0) {
       if ((s = saren_slope_dem_relax(dem, st.v, st.t, 0, &flow, err))) return s;
       if (flow.moved > 0 && (s = dem_add_flow(out, &st, &flow, saren_slope_dem_view(dem)->rho_bulk, err))) return s;
+      v_floor = (flow.moved > 0 || inserted > 0) ? st.v : fmin(v_floor, st.v);
+    } else if (event) {
+      dem->st.skipped++;
     }
     if (event) {
       out->nevents++;
-      if (theta_thr && st.crossed < 0 && st.v <= v_lo) out->ntheta_events++;
+      if (theta_thr && st.crossed < 0 && st.v <= v_lo) { out->ntheta_events++; theta_event = 1; }
       v_ref = st.v;
     }
     int regular = st.t >= next_out || st.t >= t_end;
-    if (event || regular || flow.moved > 0)
+    if ((event && (def->record_events || theta_event)) || regular || flow.moved > 0)
       if ((s = dem_add_rec(out, dem, &st, tc, tr, def->track_max_age, event, err))) return s;
     if (regular)
       while (next_out <= st.t) next_out += def->output_dt;
