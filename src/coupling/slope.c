@@ -153,11 +153,13 @@ static inline int transfer(saren_slope *s, int i, double tr, long *count) {
 saren_status saren_slope_relax(saren_slope *s, double theta_c, double theta_r, int settle, double t,
                                saren_flow *flow, saren_error *err) {
   saren_flow f = {0, 0, -1, -1, NAN, NAN, 0};
-  if (!(theta_r > 0 && theta_r < 90 && theta_c > 0 && theta_c < 90) || theta_r > theta_c + 1e-12)
-    return saren_fail(err, SAREN_EINVAL, "slope relax: angles theta_c %g, theta_r %g deg must be in (0, 90) with theta_r <= theta_c",
+  if (!(theta_r > 0 && theta_r <= 90 && theta_c > 0 && theta_c <= 90) || theta_r > theta_c + 1e-12)
+    return saren_fail(err, SAREN_EINVAL, "slope relax: angles theta_c %g, theta_r %g deg must be in (0, 90] with theta_r <= theta_c",
                       theta_c, theta_r);
   int n = s->n, any = 0;
-  double tc = tan((theta_c - TRIGGER_TOL_DEG) * DEG), tr = tan(theta_r * DEG);
+  /* 90 deg (a calibrate run that did not fail / flow): nothing fails, nothing moves */
+  double tc = theta_c >= 90 ? INFINITY : tan((theta_c - TRIGGER_TOL_DEG) * DEG);
+  double tr = theta_r >= 90 ? INFINITY : tan(theta_r * DEG);
   for (int i = 0; i + 1 < n; i++) {
     double sl = sand_slope(s, i);
     int a = settle ? sl > tr : sl >= tc;

@@ -116,6 +116,10 @@ int main(void) {
   CHECK(idle && memcmp(h_before, s.h, (size_t)s.n * sizeof *h_before) == 0,
         "V constant: 10 relaxations move nothing, thickness bit-identical");
 
+  /* 90 deg (calibrate: did not fail / did not flow): nothing moves */
+  saren_slope_relax(&s, 90, 90, 1, 0.5, &fl, &err);
+  CHECK(fl.volume == 0.0 && memcmp(h_before, s.h, (size_t)s.n * sizeof *h_before) == 0, "theta = 90 deg: nothing moves (%s)", err.msg);
+
   /* trigger only when theta_c reaches the steepest slope */
   double smax = max_sand_slope_deg(&s);
   saren_slope_relax(&s, smax + 0.01, 34, 0, 1.0, &fl, &err);
