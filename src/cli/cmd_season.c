@@ -18,6 +18,7 @@
 #include "saren/coupling.h"
 #include "saren/ncout.h"
 #include "saren/orbit.h"
+#include "saren/slope_dem.h" /* slope.model = dem (src/coupling/slope_dem.c) */
 
 typedef struct season_cfg {
   char output[SAREN_STR_MAX];
@@ -69,10 +70,14 @@ static void progress_cb(double frac, const saren_vstate *st, void *ctx) {
   cli_progress("season", frac * 100, 100, extra);
 }
 
+/* slope.model = dem: the strip, for the output's attributes (NULL in table mode) */
+static const saren_slope_dem *dem_out;
+
 static int write_output(const cli_args *a, const season_cfg *c, double t_offset, const char *config_text, const saren_vsource *src,
                         const saren_calib *cal, const saren_slope *s, const saren_season_out *o, const saren_pulse *p,
                         int np, const saren_season_metrics *m, saren_error *err) {
-  saren_nc *nc = saren_nc_create(c->output, "Saren season: bridge water coupled to an RSL slope (table mode)", a->argc,
+  saren_nc *nc = saren_nc_create(c->output, c->model == 1 ? "Saren season: bridge water coupled to an RSL slope (DEM mode: scaled 2D DEM strip)"
+                                                           : "Saren season: bridge water coupled to an RSL slope (table mode)", a->argc,
                                  a->argv, config_text, err);
   if (!nc) return 1;
   int n = o->nrec, nx = s->n, ne = o->nflow;
@@ -113,7 +118,24 @@ static int write_output(const cli_args *a, const season_cfg *c, double t_offset,
   W(saren_nc_att_text(nc, NULL, "site", c->site));
   W(saren_nc_att_text(nc, NULL, "site_file", c->site_file));
   W(saren_nc_att_text(nc, NULL, "observations", c->observations));
-  W(saren_nc_att_text(nc, NULL, "slope_model", "table"));
+  W(saren_nc_att_text(nc, NULL, "slope_model", c->model == 1 ? "dem" : "table"));
+  if (dem_out) { /* DEM mode (docs/season.md, "DEM mode") */
+    saren_slope_dem_stats ds = saren_slope_dem_get_stats(dem_out);
+    W(saren_nc_att_text(nc, NULL, "dem_note", "scaled analogue: strip = site profile x dem_length_scale (angles kept); x, thickness, RSL length, runout, volumes are site-equivalent (strip / scale); one bridge volume (V at the sensitive depth) for every contact; theta_c/theta_r variables are the calibration table's, the strip's angles are emergent (steepest_slope)"));
+    W(saren_nc_att_double(nc, NULL, "dem_length_scale", ds.scale));
+    W(saren_nc_att_int(nc, NULL, "dem_grains_generated", ds.n_generated));
+    W(saren_nc_att_int(nc, NULL, "dem_grains_final", ds.n_mobile));
+    W(saren_nc_att_int(nc, NULL, "dem_grains_bed", ds.n_bed));
+    W(saren_nc_att_int(nc, NULL, "dem_grains_inserted", ds.n_inserted));
+    W(saren_nc_att_int(nc, NULL, "dem_grains_left_lower_end", ds.n_left));
+    W(saren_nc_att_int(nc, NULL, "dem_grains_lost", ds.n_lost));
+    W(saren_nc_att_int(nc, NULL, "dem_relaxations", (int)ds.relaxations));
+    W(saren_nc_att_int(nc, NULL, "dem_relaxations_not_at_rest", (int)ds.not_at_rest));
+    W(saren_nc_att_double(nc, NULL, "dem_simulated_time_s", ds.sim_time));
+    W(saren_nc_att_double(nc, NULL, "dem_cpu_time_s", ds.cpu_time + ds.settle_cpu));
+    W(saren_nc_att_double(nc, NULL, "dem_sleeping_share", ds.mobile_sleeping + ds.particle_steps > 0 ? (double)ds.mobile_sleeping / (double)(ds.mobile_sleeping + ds.particle_steps) : 0.0));
+    W(saren_nc_att_double(nc, NULL, "dem_dt_s", ds.dt));
+  }
   W(saren_nc_att_text(nc, NULL, "calibration_table", cal->source));
   W(saren_nc_att_text(nc, NULL, "v_source", src->name));
   W(saren_nc_att_double(nc, NULL, "onset_ls", m->onset_ls));
@@ -282,17 +304,21 @@ int cmd_season(const cli_args *a) {
       {"ramp.wet_end", SAREN_KEY_DOUBLE, &c.r_wet1, 0, 360, NULL, "deg", "ramp source: Ls where V is back at v_wet (humid until here)", 0},
   };
   int nk = (int)(sizeof keys / sizeof keys[0]);
+  /* slope.model = dem: the dem.* keys of the DEM strip (saren/slope_dem.h) */
+  static saren_slope_dem_def dem_def;
+  saren_slope_dem_def_default(&dem_def);
+  saren_key keys_all[sizeof keys / sizeof keys[0] + SAREN_DEM_MAX_KEYS];
+  memcpy(keys_all, keys, sizeof keys);
+  nk += saren_slope_dem_keys(&dem_def, keys_all + nk);
   if (a->help) {
     cli_help(a, "runs/season_<site>.ini [section.key=value ...]",
              "Couples the bridge volume V(t) at the sensitive depth to a sand slope, from event to event, and writes\n"
              "V, theta_c(t), theta_r(t), the steepest slope, flow events, RSL length, pulses and thickness(time, x)\n"
              "to NetCDF (docs/season.md). Compare with observations: saren compare <output.nc>.",
-             keys, nk);
+             keys_all, nk);
     return 0;
   }
-  if (cli_load(a, keys, nk)) return 1;
-  if (c.model == 1)
-    return cli_error(a, "slope.model = dem is not available yet (the DEM strip of issue 4 is being written); use slope.model = table");
+  if (cli_load(a, keys_all, nk)) return 1;
   saren_error err = {0};
   if (!c.table[0]) return cli_error(a, "key 'calibration.table' is required: a theta_c(V), theta_r(V) table written by saren calibrate");
   saren_calib cal;
@@ -372,12 +398,26 @@ int cmd_season(const cli_args *a) {
   }
   sd2.t_end = sd2.t_start + c.sols * SAREN_MARS_SOL_S;
   saren_slope s;
-  if (saren_slope_create(&s, &c.slope, &err)) goto fail;
   saren_season_out o;
   clock_t c0 = clock();
-  st = saren_season_run(&sd2, &src, &cal, &s, &o, cli_is_tty() ? progress_cb : NULL, NULL, &err);
+  saren_slope_dem *dem = NULL;
+  if (c.model == 1) { /* DEM mode: the strip on the same profile; its view fills s (site-equivalent cells) */
+    memset(&s, 0, sizeof s);
+    memset(&o, 0, sizeof o);
+    dem_def.profile_x = c.slope.profile_x;
+    dem_def.profile_z = c.slope.profile_z;
+    dem_def.rho_bulk = c.slope.rho_bulk;
+    dem_def.h_cover = c.slope.h_cover;
+    dem = saren_slope_dem_create(&dem_def, &err);
+    st = dem ? saren_season_run_dem(&sd2, &src, &cal, dem, &o, cli_is_tty() ? progress_cb : NULL, NULL, &err) : SAREN_EINVAL;
+    if (!st) st = saren_slope_dem_export(dem, &s, &err);
+    dem_out = dem;
+  } else {
+    if (saren_slope_create(&s, &c.slope, &err)) goto fail;
+    st = saren_season_run(&sd2, &src, &cal, &s, &o, cli_is_tty() ? progress_cb : NULL, NULL, &err);
+  }
   cli_progress_end();
-  if (st) { saren_season_out_free(&o); goto fail; }
+  if (st) { saren_season_out_free(&o); saren_slope_dem_free(dem); goto fail; }
   double wall = (double)(clock() - c0) / CLOCKS_PER_SEC;
   double *ls = malloc((size_t)o.nrec * sizeof *ls), *len = malloc((size_t)o.nrec * sizeof *len);
   saren_pulse p[SAREN_LIST_MAX];
@@ -392,14 +432,24 @@ int cmd_season(const cli_args *a) {
   free(ls);
   free(len);
   printf("saren season: %s, %s\n  V source: %s\n  calibration: %s (%d volumes)\n  slope: %d cells of %g m, sand %.2f m^3/m\n\n",
-         c.site[0] ? c.site : "(no site name)", "table mode", src.name, cal.source, cal.n, s.n, s.dx,
+         c.site[0] ? c.site : "(no site name)", c.model == 1 ? "DEM mode (scaled strip, site-equivalent lengths)" : "table mode", src.name, cal.source, cal.n, s.n, s.dx,
          o.nrec ? o.rec[0].volume : 0.0);
   print_summary(&c, &o, p, np, &m);
-  char *cfg = saren_config_dump(keys, nk);
+  if (dem) {
+    saren_slope_dem_stats ds = saren_slope_dem_get_stats(dem);
+    long all = ds.mobile_sleeping + ds.particle_steps;
+    printf("\nDEM strip: scale %.3g, %d grains generated (+%d glued), %d now, %d inserted, %d left over the lower end, %d lost;\n"
+           "  %ld relaxations (%ld not at rest, %ld wetter events skipped), %.2f s simulated, %.1f s CPU (settling %.1f s), sleeping share %.0f%%\n",
+           ds.scale, ds.n_generated, ds.n_bed, ds.n_mobile, ds.n_inserted, ds.n_left, ds.n_lost, ds.relaxations, ds.not_at_rest,
+           ds.skipped, ds.sim_time, ds.cpu_time + ds.settle_cpu, ds.settle_cpu, all > 0 ? 100.0 * ds.mobile_sleeping / all : 0.0);
+  }
+  char *cfg = saren_config_dump(keys_all, nk);
   int rc = write_output(a, &c, t_offset, cfg, &src, &cal, &s, &o, p, np, &m, &err);
   free(cfg);
   printf("coupled run: %.2f s CPU; wrote %s\n", wall, rc ? "nothing" : c.output);
   saren_season_out_free(&o);
+  saren_slope_dem_free(dem);
+  dem_out = NULL;
   saren_slope_free(&s);
   saren_vsource_free(&src);
   saren_climate_destroy(clim);
