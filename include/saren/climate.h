@@ -104,6 +104,8 @@ typedef struct saren_climate_stats {
   long root_events;       /* roots returned (phase switches + threshold crossings) */
   long phase_switches;    /* layer phase changes applied */
   long reinits;           /* CVodeReInit calls */
+  long forcing_restarts;  /* restarts at sunrise/sunset (jumps of the forcing) */
+  long recoveries;        /* failed CVode calls recovered by a restart from the last output (see cvode.c) */
   int nvars;              /* unknowns */
   int mu, ml;             /* Jacobian half-bandwidths */
   double stiffness_ratio; /* fastest linear rate (vapour diffusion, exchange) / diurnal angular frequency */

@@ -1,4 +1,4 @@
-add_executable(saren-cli main.c cli.c repose_keys.c cmd_repose.c cmd_bench.c cmd_climate.c cmd_ls.c cmd_tilt.c cmd_calibrate.c cmd_season.c cmd_compare.c)
+add_executable(saren-cli main.c cli.c repose_keys.c cmd_repose.c cmd_bench.c cmd_climate.c climate_run.c climate_sweep.c cmd_ls.c cmd_tilt.c cmd_calibrate.c cmd_season.c cmd_compare.c)
 set_target_properties(saren-cli PROPERTIES OUTPUT_NAME saren RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_options(saren-cli PRIVATE -Wall -Wextra)
 target_include_directories(saren-cli PRIVATE ${CMAKE_SOURCE_DIR}/src)

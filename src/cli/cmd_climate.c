@@ -1,9 +1,393 @@
-/* saren climate / saren ls — not implemented yet (issue 3). */
-#include "cli.h"
+/* saren climate — one site's year of subsurface temperature, pore humidity and
+ * bridge water V(z, t) (CVODE column, saren/climate.h), after a spin-up of
+ * whole years; summary on stdout, NetCDF (CF-1.8) output.
+ * saren bench climate — wall time of one site year with diurnal forcing on one
+ * core (median of bench.runs), its error against a tight reference, and the
+ * sweep of docs/climate-numerics.md (bench.mode=sweep, climate_sweep.c). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
-int cmd_climate(const cli_args *a) {
-  if (a->help) { printf("usage: saren climate climate/SITE.ini [section.key=value ...]\n\nnot implemented yet\n"); return 0; }
-  return cli_error(a, "not implemented yet");
+#include "cli.h"
+#include "climate_run.h"
+#include "climate/column.h"
+#include "saren/ncout.h"
+#include "saren/orbit.h"
+
+static const char *SYNOPSIS = "climate/SITE.ini [section.key=value ...]";
+static const char *DESCRIPTION =
+    "Integrates the site's column (heat, pore vapour, bridge water; docs/climate.md) with CVODE over whole\n"
+    "Mars years until the sol-mean bottom temperature of the last sol repeats within run.spinup_tol, then\n"
+    "run.years more, written every run.output_interval to NetCDF (time, ls, sol, depth; temperature, rh,\n"
+    "bridge_volume, phase). Prints T and RH ranges at the surface, 1, 5 and 20 cm and the Ls windows in\n"
+    "which the bridges there are liquid, frozen or absent.";
+
+#define NSLOT 4
+static const double SLOT_Z[NSLOT] = {0.0, 0.01, 0.05, 0.20};
+static const char *SLOT_NAME[NSLOT] = {"surface", "1 cm", "5 cm", "20 cm"};
+
+int climate_sweep(const cli_args *a, climate_opts *o); /* climate_sweep.c */
+int climate_spun_state(const saren_site *site, const saren_climate_def *def, double **y, signed char **ph, int *n,
+                       saren_error *err);
+
+static void default_output(climate_opts *o, const char *config) {
+  if (o->output[0]) return;
+  const char *b = strrchr(config, '/');
+  b = b ? b + 1 : config;
+  char base[128];
+  snprintf(base, sizeof base, "%s", b);
+  char *dot = strrchr(base, '.');
+  if (dot) *dot = '\0';
+  snprintf(o->output, sizeof o->output, "runs/out/climate_%s.nc", base);
 }
 
-int bench_climate(const cli_args *a) { return cli_error(a, "bench climate: not implemented yet"); }
+typedef struct summary {
+  double tmin[NSLOT], tmax[NSLOT], rmin[NSLOT], rmax[NSLOT];
+  int nsol;
+  signed char *cls[NSLOT]; /* per sol: 1 liquid at some time, 2 frozen (and never liquid), 0 absent */
+  double *ls_sol;          /* Ls at the start of each sol */
+} summary;
+
+static void print_windows(const summary *s, int k) {
+  static const char *nm[3] = {"absent", "liquid", "frozen"};
+  printf("  %-7s bridges:", SLOT_NAME[k]);
+  for (int c = 1; c <= 3; c++) {
+    int cls = c % 3; /* liquid, frozen, absent */
+    int nwin = 0, i = 0;
+    double days = 0;
+    printf("%s %s", c > 1 ? ";" : "", nm[cls]);
+    while (i < s->nsol) {
+      if (s->cls[k][i] != cls) { i++; continue; }
+      int i0 = i;
+      while (i < s->nsol && s->cls[k][i] == cls) i++;
+      days += i - i0;
+      if (nwin < 6) printf(" Ls %.0f-%.0f", s->ls_sol[i0], i < s->nsol ? s->ls_sol[i] : s->ls_sol[s->nsol - 1]);
+      else if (nwin == 6) printf(" ...");
+      nwin++;
+    }
+    if (!nwin) printf(" never");
+    else printf(" (%.0f sols)", days);
+  }
+  printf("\n");
+}
+
+static saren_status define_output(saren_nc *nc, const climate_opts *o, const saren_climate *c, int spin_years,
+                                  int converged, double dtb) {
+  saren_status st;
+  const saren_site *s = &o->site;
+  const char *t1[] = {"time"}, *d1[] = {"depth"}, *td[] = {"time", "depth"};
+#define TRY(x) do { if ((st = (x)) != SAREN_OK) return st; } while (0)
+  TRY(saren_nc_def_dim(nc, "time", 0));
+  TRY(saren_nc_def_dim(nc, "depth", (size_t)saren_climate_layers(c)));
+  TRY(saren_nc_def_var(nc, "time", 'd', 1, t1, "seconds since 2017-05-05 00:00:00", "model time since Ls = 0 (local mean midnight) of the output year", "time"));
+  TRY(saren_nc_att_text(nc, "time", "comment", "model time on a Keplerian orbit (saren/orbit.h); the date in units is the nominal start of Mars Year 34 (Ls 0, parameters.md), a CF reference epoch, not a calendar claim"));
+  TRY(saren_nc_att_text(nc, "time", "calendar", "standard"));
+  TRY(saren_nc_def_var(nc, "ls", 'd', 1, t1, "degree", "areocentric solar longitude Ls", NULL));
+  TRY(saren_nc_def_var(nc, "sol", 'd', 1, t1, "1", "sols since the start of the output year (Mars sol = 88775.244 s)", NULL));
+  TRY(saren_nc_def_var(nc, "depth", 'd', 1, d1, "m", "depth of the layer centre below the surface", "depth"));
+  TRY(saren_nc_att_text(nc, "depth", "positive", "down"));
+  TRY(saren_nc_att_text(nc, "depth", "axis", "Z"));
+  TRY(saren_nc_def_var(nc, "layer_thickness", 'd', 1, d1, "m", "layer thickness", NULL));
+  TRY(saren_nc_def_var(nc, "temperature", 'd', 2, td, "K", "regolith temperature of the slope column", NULL));
+  TRY(saren_nc_att_text(nc, "temperature", "coordinates", "ls sol"));
+  TRY(saren_nc_def_var(nc, "surface_temperature", 'd', 1, t1, "K", "skin temperature of the slope (surface energy balance)", "surface_temperature"));
+  TRY(saren_nc_def_var(nc, "rh", 'd', 2, td, "1", "relative humidity of the pore gas with respect to ice", NULL));
+  TRY(saren_nc_att_text(nc, "rh", "comment", "fraction (0..1, may exceed 1 when supersaturated), with respect to ice (Murphy & Koop 2005 eq. 2); bridge thresholds DRH/ERH act on RH with respect to liquid water"));
+  TRY(saren_nc_att_text(nc, "rh", "coordinates", "ls sol"));
+  TRY(saren_nc_def_var(nc, "bridge_volume", 'd', 2, td, "m3", "water volume of one liquid bridge between two grains", NULL));
+  TRY(saren_nc_att_text(nc, "bridge_volume", "coordinates", "ls sol"));
+  TRY(saren_nc_def_var(nc, "phase", 'b', 2, td, NULL, "phase of the bridges of the layer", NULL));
+  signed char fv[] = {0, 1, 2};
+  TRY(saren_nc_att_bytes(nc, "phase", "flag_values", 3, fv));
+  TRY(saren_nc_att_text(nc, "phase", "flag_meanings", "absent liquid frozen"));
+  TRY(saren_nc_att_text(nc, "phase", "coordinates", "ls sol"));
+  /* site parameters (SI) */
+  TRY(saren_nc_att_text(nc, NULL, "site", s->name));
+  TRY(saren_nc_att_double(nc, NULL, "latitude", s->lat_deg));
+  TRY(saren_nc_att_double(nc, NULL, "longitude", s->lon_deg));
+  TRY(saren_nc_att_double(nc, NULL, "slope", s->slope_deg));
+  TRY(saren_nc_att_double(nc, NULL, "azimuth", s->azimuth_deg));
+  TRY(saren_nc_att_double(nc, NULL, "albedo", s->albedo));
+  TRY(saren_nc_att_double(nc, NULL, "emissivity", s->emissivity));
+  TRY(saren_nc_att_double(nc, NULL, "thermal_inertia", s->thermal_inertia));
+  TRY(saren_nc_att_text(nc, NULL, "thermal_inertia_units", "J m-2 K-1 s-1/2"));
+  TRY(saren_nc_att_double(nc, NULL, "volumetric_heat_capacity", s->heat_capacity));
+  TRY(saren_nc_att_text(nc, NULL, "volumetric_heat_capacity_units", "J m-3 K-1"));
+  TRY(saren_nc_att_double(nc, NULL, "porosity", s->porosity));
+  TRY(saren_nc_att_double(nc, NULL, "grain_diameter", s->grain_diameter));
+  TRY(saren_nc_att_double(nc, NULL, "tortuosity", s->tortuosity));
+  TRY(saren_nc_att_double(nc, NULL, "pressure_mean", s->pressure_mean));
+  TRY(saren_nc_att_double(nc, NULL, "mixing_height", s->mixing_height));
+  TRY(saren_nc_att_text(nc, NULL, "salt", s->salt_name));
+  if (s->mode == SAREN_BRIDGE_SALT) {
+    TRY(saren_nc_att_double(nc, NULL, "erh", s->erh));
+    TRY(saren_nc_att_double(nc, NULL, "eutectic", s->eutectic));
+    TRY(saren_nc_att_double(nc, NULL, "salt_per_contact", s->amount));
+    TRY(saren_nc_att_double(nc, NULL, "ions", s->ions));
+  } else {
+    TRY(saren_nc_att_double(nc, NULL, "capillary_rh", s->capillary_rh));
+  }
+  TRY(saren_nc_att_double(nc, NULL, "contacts_per_m3", saren_climate_contacts(c)));
+  TRY(saren_nc_att_int(nc, NULL, "spinup_years", spin_years));
+  TRY(saren_nc_att_int(nc, NULL, "spinup_converged", converged));
+  TRY(saren_nc_att_double(nc, NULL, "spinup_last_bottom_change_K", dtb));
+  TRY(saren_nc_att_text(nc, NULL, "forcing", o->def.forcing == SAREN_FORCING_SOL_MEAN ? "sol-mean" : "diurnal"));
+  TRY(saren_nc_att_text(nc, NULL, "references", "docs/climate.md; docs/climate-numerics.md"));
+#undef TRY
+  return saren_nc_enddef(nc);
+}
+
+int cmd_climate(const cli_args *a) {
+  climate_opts o;
+  saren_key keys[CLIMATE_MAX_KEYS];
+  int nk = climate_keys(&o, keys, CLIMATE_MAX_KEYS);
+  if (nk < 0) return cli_error(a, "internal: key table too small");
+  if (a->help) { cli_help(a, SYNOPSIS, DESCRIPTION, keys, nk); return 0; }
+  if (!a->config) return cli_error(a, "needs a site file: saren climate climate/SITE.ini [section.key=value ...]");
+  if (cli_load(a, keys, nk)) return 1;
+  saren_error err = {0};
+  if (saren_site_finish(&o.site, a->config, &err) != SAREN_OK) { saren_site_free(&o.site); return cli_error(a, err.msg); }
+  default_output(&o, a->config);
+
+  int rc = 0;
+  saren_nc *nc = NULL;
+  summary sm;
+  memset(&sm, 0, sizeof sm);
+  char *config_text = NULL;
+  double *T = NULL, *rh = NULL, *V = NULL;
+  signed char *ph = NULL;
+  saren_climate *c = saren_climate_create(&o.site, &o.def, &err);
+  if (!c) { rc = cli_error(a, err.msg); goto done; }
+  const double Y = SAREN_MARS_YEAR_S, sol = SAREN_MARS_SOL_S;
+  int N = saren_climate_layers(c);
+  double zb = saren_climate_layer_depth(c, N - 1);
+
+  /* spin-up: whole years until the sol-mean bottom temperature of the last sol repeats */
+  double prev = NAN, dtb = NAN;
+  int spin = 0, converged = 0;
+  for (spin = 1; spin <= o.spinup_max; spin++) {
+    char lab[64];
+    snprintf(lab, sizeof lab, "spin-up year %d", spin);
+    double t_end = spin * Y, sum = 0;
+    int ns = 10;
+    for (int m = 0; m <= 100; m++) {
+      double tt = (spin - 1) * Y + (Y - sol) * m / 100.0;
+      if (saren_climate_advance(c, tt, &err) != SAREN_OK) { rc = cli_error(a, err.msg); goto done; }
+      cli_progress(lab, m, 100, "");
+    }
+    for (int m = 1; m <= ns; m++) {
+      if (saren_climate_advance(c, t_end - sol + sol * m / ns, &err) != SAREN_OK) { rc = cli_error(a, err.msg); goto done; }
+      sum += saren_climate_temperature_at_depth(c, zb);
+    }
+    double tb = sum / ns;
+    if (isfinite(prev)) {
+      dtb = fabs(tb - prev);
+      if (dtb < o.spinup_tol) { converged = 1; break; }
+    }
+    prev = tb;
+  }
+  if (spin > o.spinup_max) spin = o.spinup_max;
+  cli_progress_end();
+  if (!converged)
+    fprintf(stderr, "saren climate: warning: spin-up not converged after %d years (bottom T changed %.3g K in the last)\n", spin, dtb);
+
+  /* output years */
+  config_text = saren_config_dump(keys, nk);
+  nc = saren_nc_create(o.output, "Saren climate: subsurface temperature, humidity and bridge water of an RSL site",
+                       a->argc, a->argv, config_text, &err);
+  if (!nc) { rc = cli_error(a, err.msg); goto done; }
+  if (define_output(nc, &o, c, spin, converged, dtb) != SAREN_OK) {
+    snprintf(err.msg, sizeof err.msg, "%s", saren_nc_error(nc));
+    rc = cli_error(a, err.msg);
+    goto done;
+  }
+  T = malloc(sizeof(double) * (size_t)N);
+  rh = malloc(sizeof(double) * (size_t)N);
+  V = malloc(sizeof(double) * (size_t)N);
+  ph = malloc((size_t)N);
+  {
+    double *zc = malloc(sizeof(double) * (size_t)N), *dz = malloc(sizeof(double) * (size_t)N);
+    for (int j = 0; j < N; j++) { zc[j] = saren_climate_layer_depth(c, j); dz[j] = saren_climate_layer_thickness(c, j); }
+    saren_status s1 = saren_nc_put_double(nc, "depth", zc), s2 = saren_nc_put_double(nc, "layer_thickness", dz);
+    free(zc);
+    free(dz);
+    if (s1 || s2) { snprintf(err.msg, sizeof err.msg, "%s", saren_nc_error(nc)); rc = cli_error(a, err.msg); goto done; }
+  }
+  double t0 = saren_climate_time(c);
+  double t1 = t0 + o.years * Y;
+  long nrec = (long)floor((t1 - t0) / o.output_interval + 1e-9);
+  sm.nsol = (int)ceil(o.years * SAREN_MARS_YEAR_SOLS);
+  for (int k = 0; k < NSLOT; k++) {
+    sm.tmin[k] = sm.rmin[k] = INFINITY;
+    sm.tmax[k] = sm.rmax[k] = -INFINITY;
+    sm.cls[k] = calloc((size_t)sm.nsol, 1);
+  }
+  sm.ls_sol = calloc((size_t)sm.nsol, sizeof(double));
+  for (int i = 0; i < sm.nsol; i++) sm.ls_sol[i] = saren_orbit_ls(t0 + i * sol);
+  saren_climate_stats st0 = saren_climate_get_stats(c);
+  for (long r = 0; r <= nrec; r++) {
+    double tt = t0 + r * o.output_interval;
+    if (tt > t1) tt = t1;
+    if (saren_climate_advance(c, tt, &err) != SAREN_OK) { rc = cli_error(a, err.msg); goto done; }
+    saren_climate_profiles(c, T, rh, V, ph);
+    double tv = tt - t0, lsv = saren_climate_ls(c), solv = (tt - t0) / sol, ts = saren_climate_surface_temperature(c);
+    if (saren_nc_put_double_rec(nc, "time", (size_t)r, &tv) || saren_nc_put_double_rec(nc, "ls", (size_t)r, &lsv) ||
+        saren_nc_put_double_rec(nc, "sol", (size_t)r, &solv) || saren_nc_put_double_rec(nc, "temperature", (size_t)r, T) ||
+        saren_nc_put_double_rec(nc, "surface_temperature", (size_t)r, &ts) ||
+        saren_nc_put_double_rec(nc, "rh", (size_t)r, rh) || saren_nc_put_double_rec(nc, "bridge_volume", (size_t)r, V) ||
+        saren_nc_put_byte_rec(nc, "phase", (size_t)r, ph)) {
+      snprintf(err.msg, sizeof err.msg, "%s", saren_nc_error(nc));
+      rc = cli_error(a, err.msg);
+      goto done;
+    }
+    int isol = (int)floor(solv);
+    if (isol >= sm.nsol) isol = sm.nsol - 1;
+    for (int k = 0; k < NSLOT; k++) {
+      double tk = k == 0 ? ts : saren_climate_temperature_at_depth(c, SLOT_Z[k]);
+      double rk = saren_climate_rh_at_depth(c, SLOT_Z[k]);
+      int pk = saren_climate_phase_at_depth(c, SLOT_Z[k]);
+      if (tk < sm.tmin[k]) sm.tmin[k] = tk;
+      if (tk > sm.tmax[k]) sm.tmax[k] = tk;
+      if (rk < sm.rmin[k]) sm.rmin[k] = rk;
+      if (rk > sm.rmax[k]) sm.rmax[k] = rk;
+      if (pk == SAREN_PHASE_LIQUID) sm.cls[k][isol] = 1;
+      else if (pk == SAREN_PHASE_FROZEN && sm.cls[k][isol] != 1) sm.cls[k][isol] = 2;
+    }
+    if (r % 200 == 0) {
+      char ex[64];
+      snprintf(ex, sizeof ex, "Ls %.1f", lsv);
+      cli_progress("output year", (double)r, (double)nrec, ex);
+      if (saren_nc_sync(nc)) { snprintf(err.msg, sizeof err.msg, "%s", saren_nc_error(nc)); rc = cli_error(a, err.msg); goto done; }
+    }
+  }
+  cli_progress_end();
+  saren_climate_stats st = saren_climate_get_stats(c);
+  {
+    saren_nc *tmp = nc;
+    nc = NULL;
+    if (saren_nc_close(tmp, 1, &err) != SAREN_OK) { rc = cli_error(a, err.msg); goto done; }
+  }
+  printf("site %s (%s), %s forcing, %d layers to %.2f m, rtol %g; spin-up %d years (%s, last bottom change %.3g K)\n",
+         o.site.name, a->config, o.def.forcing ? "sol-mean" : "diurnal", N, o.def.depth, o.def.rtol, spin,
+         converged ? "converged" : "NOT converged", dtb);
+  printf("%-8s %8s %8s %10s %10s\n", "depth", "T_min/K", "T_max/K", "RHice_min", "RHice_max");
+  for (int k = 0; k < NSLOT; k++)
+    printf("%-8s %8.1f %8.1f %10.3g %10.3g\n", SLOT_NAME[k], sm.tmin[k], sm.tmax[k], sm.rmin[k], sm.rmax[k]);
+  printf("Ls windows (by sol: liquid at any time of the sol, else frozen, else absent):\n");
+  for (int k = 0; k < NSLOT; k++) print_windows(&sm, k);
+  printf("solver (output years): %ld steps, %ld RHS + %ld Jacobian-RHS evaluations, %ld Jacobians, %ld error-test and "
+         "%ld nonlinear failures, %ld root events, %ld phase switches\n",
+         st.steps - st0.steps, st.rhs_evals - st0.rhs_evals, st.rhs_evals_jac - st0.rhs_evals_jac,
+         st.jac_evals - st0.jac_evals, st.err_test_fails - st0.err_test_fails, st.nonlin_fails - st0.nonlin_fails,
+         st.root_events - st0.root_events, st.phase_switches - st0.phase_switches);
+  printf("wrote %s (%ld records)\n", o.output, nrec + 1);
+
+done:
+  if (nc) saren_nc_close(nc, 0, NULL);
+  for (int k = 0; k < NSLOT; k++) free(sm.cls[k]);
+  free(sm.ls_sol);
+  free(T);
+  free(rh);
+  free(V);
+  free(ph);
+  free(config_text);
+  saren_climate_destroy(c);
+  saren_site_free(&o.site);
+  return rc;
+}
+
+/* ---------------- saren bench climate ---------------- */
+
+static int cmp_double(const void *x, const void *y) {
+  double a = *(const double *)x, b = *(const double *)y;
+  return a < b ? -1 : a > b;
+}
+
+/* One spin-up year (not timed) from the default initial state; returns the state. */
+int climate_spun_state(const saren_site *site, const saren_climate_def *def, double **y, signed char **ph, int *n,
+                       saren_error *err) {
+  saren_climate *c = saren_climate_create(site, def, err);
+  if (!c) return 1;
+  if (saren_climate_advance(c, SAREN_MARS_YEAR_S, err) != SAREN_OK) { saren_climate_destroy(c); return 1; }
+  int N = saren_climate_layers(c);
+  *n = N * saren_climate_nv(c);
+  *y = malloc(sizeof(double) * (size_t)*n);
+  *ph = malloc((size_t)N);
+  memcpy(*y, saren_climate_state(c), sizeof(double) * (size_t)*n);
+  saren_climate_profiles(c, NULL, NULL, NULL, *ph);
+  saren_climate_destroy(c);
+  return 0;
+}
+
+int bench_climate(const cli_args *a) {
+  climate_opts o;
+  saren_key keys[CLIMATE_MAX_KEYS];
+  int nk = climate_keys(&o, keys, CLIMATE_MAX_KEYS);
+  if (nk < 0) return cli_error(a, "internal: key table too small");
+  if (a->help) {
+    cli_help(a, "[climate/SITE.ini] [section.key=value ...]",
+             "Wall time of one site year (diurnal forcing by default) on one core: one spin-up year, then\n"
+             "bench.runs timed years from the spun-up state (median), and the error in V at 1 and 5 cm and in\n"
+             "the Ls of drying events against a run at bench.ref_rtol. bench.mode=sweep runs the study of\n"
+             "docs/climate-numerics.md. Default site: climate/palikir.ini. Last line: site_year_wall_s=<median>.",
+             keys, nk);
+    return 0;
+  }
+  const char *path = a->config ? a->config : "climate/palikir.ini";
+  cli_args a2 = *a;
+  a2.config = path;
+  if (cli_load(&a2, keys, nk)) return 1;
+  saren_error err = {0};
+  if (saren_site_finish(&o.site, path, &err) != SAREN_OK) { saren_site_free(&o.site); return cli_error(a, err.msg); }
+  if (o.bench_mode == 1) {
+    int rc = climate_sweep(&a2, &o);
+    saren_site_free(&o.site);
+    return rc;
+  }
+  double *y = NULL;
+  signed char *ph = NULL;
+  int n = 0, rc = 0;
+  year_record ref;
+  memset(&ref, 0, sizeof ref);
+  double *walls = calloc((size_t)o.bench_runs, sizeof(double));
+  if (climate_spun_state(&o.site, &o.def, &y, &ph, &n, &err)) { rc = cli_error(a, err.msg); goto out; }
+  const double t0 = SAREN_MARS_YEAR_S, dt = o.output_interval;
+  year_record rec;
+  memset(&rec, 0, sizeof rec);
+  for (int k = 0; k < o.bench_runs; k++) {
+    year_record_free(&rec);
+    if (climate_run_year(&o.site, &o.def, t0, y, ph, dt, &rec, &err)) { rc = cli_error(a, err.msg); goto out; }
+    walls[k] = rec.wall_s;
+    printf("run %d: %.3f s, %ld steps, %ld RHS, %ld Jacobian-RHS, %ld Jacobians, %ld error-test fails, %ld nonlinear fails, %ld phase switches\n",
+           k + 1, rec.wall_s, rec.stats.steps, rec.stats.rhs_evals, rec.stats.rhs_evals_jac, rec.stats.jac_evals,
+           rec.stats.err_test_fails, rec.stats.nonlin_fails, rec.stats.phase_switches);
+    fflush(stdout);
+  }
+  qsort(walls, (size_t)o.bench_runs, sizeof(double), cmp_double);
+  double med = walls[o.bench_runs / 2];
+  if (o.bench_runs % 2 == 0) med = 0.5 * (walls[o.bench_runs / 2 - 1] + walls[o.bench_runs / 2]);
+  printf("site %s, %s forcing, %d layers, %s solver, rtol %g, atol %g: median of %d = %.3f s\n", o.site.name,
+         o.def.forcing ? "sol-mean" : "diurnal", o.def.layers, o.def.solver ? "dense" : "band", o.def.rtol, o.def.atol,
+         o.bench_runs, med);
+  if (o.bench_check) {
+    saren_climate_def dr = o.def;
+    dr.rtol = o.bench_ref_rtol;
+    dr.atol = o.bench_ref_rtol * 1e-1;
+    if (climate_run_year(&o.site, &dr, t0, y, ph, dt, &ref, &err)) { rc = cli_error(a, err.msg); year_record_free(&rec); goto out; }
+    double e1, e5, els;
+    int mm;
+    climate_compare(&rec, &ref, &e1, &e5, &els, &mm);
+    printf("error against rtol %g (%.1f s): V at 1 cm %.3g %%, at 5 cm %.3g %% (of the annual maximum); drying-event Ls %.3g deg "
+           "(%d + %d events in the reference, %d unmatched)\n",
+           dr.rtol, ref.wall_s, 100 * e1, 100 * e5, els, ref.ne1, ref.ne5, mm);
+  }
+  year_record_free(&rec);
+  printf("site_year_wall_s=%.4f\n", med);
+out:
+  year_record_free(&ref);
+  free(walls);
+  free(y);
+  free(ph);
+  saren_site_free(&o.site);
+  return rc;
+}

@@ -43,6 +43,7 @@ struct saren_climate {
   SUNMatrix A;
   SUNLinearSolver LS;
   int need_reinit;
+  int cons_off;      /* constraints switched off for one stretch after a constraint failure */
   int nroots;
   int *rootsfound;
   double *ytmp;

@@ -17,18 +17,21 @@
  *                       (diffusion-limited, quasi-steady evaporation of a sphere of radius a into the
  *                       pore gas, Maxwell 1877 / Fuchs 1959; one per contact)
  *   ρ_eq (salt, LIQUID)  = a_w ρ_sat,liq(T), a_w = n_w/(n_w + i n_s), n_w = ρ_w V / M_w
- *   ρ_eq (salt, ABSENT)  = DRH(T) ρ_sat,liq(T)   (saturated solution in contact with the crystal)
+ *   ρ_eq (salt, ABSENT)  = ERH ρ_sat,liq(T)      (effloresced residue dries while the air is below ERH)
  *   ρ_eq (capillary, LIQUID) = ρ_sat,liq(T) exp(−γ v_m/(R T r(V)))   (Kelvin, r = √(V/(2πR)))
- *   ρ_eq (capillary, ABSENT) = ρ_sat,liq(T)      (flat water: no meniscus holds it)
+ *   ρ_eq (capillary, ABSENT) = RH_cap ρ_sat,liq(T) (residue of a broken meniscus dries below RH_cap)
  * Top: skin temperature T_s from (1−A)S↓ + εL↓ + terrain IR − εσT_s⁴ = c_top (T_s − T_0), c_top = 2k/dz_0
  * (solved by Newton in every RHS call, so that the Jacobian stays banded);
- * ρ(0) = min(ρ_atm, ρ_sat,ice(T_s)) at distance dz_0/2 (min rounded: (ρ_atm⁻⁸ + ρ_sat⁻⁸)^(−1/8)). Bottom: zero vapour flux, heat flux G.
+ * ρ(0) = min(ρ_atm, ρ_sat,ice(T_s)) at distance dz_0/2 (min rounded: (ρ_atm⁻³² + ρ_sat⁻³²)^(−1/32)). Bottom: zero vapour flux, heat flux G.
  *
  * Roots (2 per layer, + 1 for the volume threshold):
- *   g_2j   humidity: RH_l − DRH(T) (ABSENT, salt) | RH_l − ERH (LIQUID, salt) | RH_l − RH_cap (capillary)
- *          | 1 (FROZEN);  RH_l = ρ / ρ_sat,liq(T)
+ *   g_2j   humidity: ABSENT: RH_l − DRH(T) (salt) | RH_l − RH_cap (capillary), RH_l = ρ/ρ_sat,liq(T) of the pore;
+ *          LIQUID: ρ_eq/ρ_sat,liq − ERH (salt: the brine's a_w) | − RH_cap (capillary: the Kelvin factor),
+ *          efflorescence when it falls through the threshold; FROZEN: 1
  *   g_2j+1 temperature: T − T_e (T_e the eutectic, or the capillary freezing point)
- *   g_2N   V(z_th) − V_th */
+ *   g_2N   V(z_th) − V_th
+ *   g_2N+1 the forcing's discontinuities (sin of the sun's elevation: sunrise, sunset), so that
+ *          CVODE restarts there instead of failing error tests on the jump */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -97,10 +100,13 @@ static double rho_eq_of(const saren_climate *c, int ph, double T, double w, doub
       double n_w = SAREN_RHO_WATER * V / SAREN_M_WATER;
       return saren_water_activity(n_w, c->p.ions, c->p.n_s) * rsl;
     }
-    return drh_of_T(&c->p, T) * rsl;
+    /* effloresced residue: it dries while the air stays below ERH (a saturated
+     * solution's DRH here would let a closed pore re-deliquesce it at once and
+     * cycle without end) */
+    return c->p.erh * rsl;
   }
   if (ph == SAREN_PHASE_LIQUID) return saren_kelvin_factor(V, c->R_grain, T, c->def.surface_tension) * rsl;
-  return rsl;
+  return c->p.capillary_rh * rsl;
 }
 
 static double kex_of(const saren_climate *c, double T, double w, double p) {
@@ -110,8 +116,8 @@ static double kex_of(const saren_climate *c, double T, double w, double p) {
   return c->def.exchange_factor * c->n_c * 4.0 * M_PI * D * cbrt(a3);
 }
 
-/* exponent of the rounded saturation cap of the top vapour boundary (x^8 below) */
-#define CAP_EXPONENT 8.0
+/* exponent of the rounded saturation cap of the top vapour boundary (x^32 below) */
+#define CAP_EXPONENT 32.0
 /* relative width of the rounded min() in the ABSENT-phase drying law */
 #define ABSENT_ROUNDING 1e-3
 
@@ -202,12 +208,13 @@ static void top_boundary(saren_climate *c, double t, const double *y, top_state 
   }
   double ra = fv.rho_atm, rs = rho_sat_ice(ts->Ts);
   /* cap at ice saturation: a rounded min, (ra^-n + rs^-n)^(-1/n) with n = CAP_EXPONENT
-   * (within 2^(-1/n) = 8 % of min(ra, rs) where they cross, exact far from it);
+   * (within 2^(-1/n) = 2 % of min(ra, rs) where they cross, < 0.1 % at ra < 0.8 rs);
    * the sharp min costs ~30 extra steps per sol at each crossing */
   if (ra <= 0) ts->rho_top = 0;
   else {
-    double x = ra / rs, x4 = x * x * x * x;
-    ts->rho_top = ra / pow(1.0 + x4 * x4, 1.0 / CAP_EXPONENT);
+    int above = ra > rs;
+    double x = above ? rs / ra : ra / rs, x2 = x * x, x4 = x2 * x2, x8 = x4 * x4, x16 = x8 * x8;
+    ts->rho_top = (above ? rs : ra) / pow(1.0 + x16 * x16, 1.0 / CAP_EXPONENT);
   }
 }
 
@@ -289,7 +296,6 @@ static void thresholds(const saren_climate *c, int ph, double T, double *wet, do
 }
 
 void col_roots(saren_climate *c, double t, const double *y, double *g) {
-  (void)t;
   const int N = c->N, nv = c->nv;
   const double Te = freeze_T(c);
   for (int j = 0; j < N; j++) {
@@ -299,12 +305,21 @@ void col_roots(saren_climate *c, double t, const double *y, double *g) {
     double rhl = l[IR] / rho_sat_liq(T);
     double wet, dry;
     thresholds(c, ph, T, &wet, &dry);
-    if (ph == SAREN_PHASE_ABSENT) g[2 * j] = rhl - wet;
-    else if (ph == SAREN_PHASE_LIQUID) g[2 * j] = rhl - dry;
+    /* below the freezing point a dry salt cannot deliquesce: its humidity root is
+     * switched off (the temperature root reports the crossing of T_e instead) */
+    if (ph == SAREN_PHASE_ABSENT) g[2 * j] = T >= Te ? rhl - wet : 1.0;
+    else if (ph == SAREN_PHASE_LIQUID) g[2 * j] = rho_eq_of(c, ph, T, l[IW], rho_sat_liq(T)) / rho_sat_liq(T) - dry;
     else g[2 * j] = 1.0;
     g[2 * j + 1] = T - Te;
   }
   if (c->nroots > 2 * N) g[2 * N] = c->th_on ? volume_interp(c, y, c->th_depth) - c->th_v : 1.0;
+  if (c->nroots > 2 * N + 1) {
+    col_forcing_value fv;
+    memset(&fv, 0, sizeof fv);
+    fv.sun_g = 1.0;
+    c->force(c->fctx, t, &fv);
+    g[2 * N + 1] = fv.sun_g;
+  }
 }
 
 int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir, int *kind, int *layer) {
@@ -325,8 +340,10 @@ int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir,
     double wet, dry;
     thresholds(c, ph, T, &wet, &dry);
     if (ph == SAREN_PHASE_ABSENT && T >= Te && (dH > 0 || rhl >= wet)) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }
-    else if (ph == SAREN_PHASE_LIQUID && (dH < 0 || (dH == 0 && rhl < dry))) {
-      /* a layer that just melted into air below ERH dries at once */
+    else if (ph == SAREN_PHASE_LIQUID && dH < 0) {
+      /* efflorescence: the bridge's own water activity (its equilibrium RH) fell
+       * through ERH; a fresh brine whose activity rises through ERH while it takes
+       * up water does not effloresce (direction of the root) */
       ph = SAREN_PHASE_ABSENT;
       ev = SAREN_EVENT_DRYING;
     }

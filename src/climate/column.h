@@ -80,6 +80,8 @@ typedef struct col_forcing_value {
   double flux;        /* COL_HEAT_FLUX: heat flux into the ground [W m^-2] */
   double rho_atm;     /* near-surface vapour density [kg m^-3], before the saturation cap */
   double pressure;    /* surface pressure [Pa] */
+  double sun_g;       /* a function of t whose zeros are the forcing's discontinuities (sunrise and
+                         sunset: sin of the sun's elevation), or 1 if there are none */
 } col_forcing_value;
 
 typedef void (*col_forcing_fn)(void *ctx, double t, col_forcing_value *out);

@@ -159,6 +159,8 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
   CV_CHECK(CVodeSVtolerances(c->cv, c->def.rtol, c->atolv));
   CV_CHECK(CVodeSetConstraints(c->cv, c->cons));
   CV_CHECK(CVodeSetMaxNumSteps(c->cv, c->def.max_steps));
+  CV_CHECK(CVodeSetMaxErrTestFails(c->cv, 20));
+  CV_CHECK(CVodeSetMaxConvFails(c->cv, 50));
   if (c->def.max_step > 0) CV_CHECK(CVodeSetMaxStep(c->cv, c->def.max_step));
   CV_CHECK(CVodeRootInit(c->cv, c->nroots, g_roots));
   CV_CHECK(CVodeSetNoInactiveRootWarn(c->cv));
@@ -224,7 +226,7 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->p.flat_column = p->flat_column && p->heat_mode == COL_HEAT_BALANCE && p->terrain_view > 0;
   c->nv = c->p.flat_column ? 4 : 3;
   c->n = c->N * c->nv;
-  c->nroots = 2 * c->N + 1;
+  c->nroots = 2 * c->N + 2;
   c->last_event_layer = -1;
   int N = c->N > 0 ? c->N : 1;
   c->zc = calloc((size_t)N, sizeof(double));
@@ -243,7 +245,14 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->R_grain = 0.5 * p->grain_diameter;
   c->n_c = saren_contacts_per_volume(p->porosity, p->grain_diameter, def->coordination);
   c->w_per_v = SAREN_RHO_WATER * c->n_c;
-  c->w_eps = 1e-21 * c->w_per_v; /* bridges below 1e-21 m^3 dry with an exponential tail */
+  /* residue scale of the ABSENT-phase drying law E = k min(d,0) w/(w + w_eps): the water a
+   * bridge holds when it effloresces (salt, a_w = ERH) or at the capillary threshold, so that
+   * the residue dries first-order (no corner at w = 0 for the w >= 0 constraint) */
+  if (p->mode == SAREN_BRIDGE_SALT)
+    c->w_eps = p->ions * p->n_s * p->erh / (1.0 - p->erh) * SAREN_M_WATER * c->n_c;
+  else
+    c->w_eps = saren_kelvin_volume(p->capillary_rh, c->R_grain, 250.0, def->surface_tension) * c->w_per_v;
+  if (!(c->w_eps > 0)) c->w_eps = 1e-21 * c->w_per_v;
   c->c_top = 2.0 * p->conductivity / c->dz[0];
   c->t = def->t_start;
 
@@ -303,18 +312,41 @@ saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, doub
     if (t_max < c->t) return saren_fail(err, SAREN_EINVAL, "climate: target time %.6g s is before the current time %.6g s", t_max, c->t);
     return saren_fail(err, SAREN_EINVAL, "climate: target time is not a number");
   }
+  int retries = 0;
   for (;;) {
     if (t_max <= c->t) return SAREN_OK;
     if (c->need_reinit && reinit(c, err) != SAREN_OK) return err ? err->status : SAREN_ESOLVER;
     double tret = c->t;
     c->cv_msg[0] = '\0';
     int flag = CVode(c->cv, t_max, c->yv, &tret, CV_NORMAL);
+    if (flag < 0 && (flag == CV_CONSTR_FAIL || flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE) && retries < 2) {
+      /* a failed step (chiefly w >= 0 near a drying bridge after a phase switch):
+       * restart from the last returned state with a fresh history, at most twice */
+      retries++;
+      c->acc.recoveries++;
+      c->need_reinit = 1;
+      if (flag == CV_CONSTR_FAIL && !c->cons_off) {
+        /* the laws keep w >= 0 by themselves (and outputs are clamped): integrate this
+         * stretch without the constraint, re-enabled at the next return */
+        CV_CHECK(CVodeSetConstraints(c->cv, NULL));
+        c->cons_off = 1;
+      }
+      continue;
+    }
     if (flag < 0) {
       saren_status s = cv_fail(c, err, "CVode", flag, 0);
       c->need_reinit = 1; /* state kept at the last consistent time */
       return s;
     }
+    if (c->cons_off) {
+      CV_CHECK(CVodeSetConstraints(c->cv, c->cons));
+      c->cons_off = 0;
+      c->need_reinit = 1;
+    }
     memcpy(c->y, N_VGetArrayPointer(c->yv), sizeof(double) * (size_t)c->n);
+    /* the interpolated output may undershoot w >= 0 by rounding (CVODE's constraint holds at its steps) */
+    for (int j = 0; j < c->N; j++)
+      if (c->y[c->nv * j + IW] < 0) c->y[c->nv * j + IW] = 0;
     c->t = tret;
     if (t_event) *t_event = tret;
     if (flag != CV_ROOT_RETURN) return SAREN_OK;
@@ -325,6 +357,10 @@ saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, doub
     if (changed) {
       c->acc.phase_switches += changed;
       c->need_reinit = 1;
+    }
+    if (c->rootsfound[2 * c->N + 1]) {
+      c->need_reinit = 1; /* sunrise or sunset: the forcing jumps, restart the integrator */
+      c->acc.forcing_restarts++;
     }
     int th = c->rootsfound[2 * c->N];
     if (th && c->th_on && kind == SAREN_EVENT_NONE) {

@@ -39,6 +39,7 @@ static void site_forcing_free(void *p) {
 static void site_force(void *ctx, double t, col_forcing_value *out) {
   site_forcing *f = ctx;
   double ls;
+  out->sun_g = 1.0;
   if (f->mode == SAREN_FORCING_SOL_MEAN) {
     double tt = fmod(t, SAREN_MARS_YEAR_S);
     if (tt < 0) tt += SAREN_MARS_YEAR_S;
@@ -60,6 +61,7 @@ static void site_force(void *ctx, double t, col_forcing_value *out) {
     out->flat_sw_abs = f->one_minus_a * in.flat_sw;
     out->flat_lw_abs = f->eps * in.flat_lw;
     ls = in.ls_deg;
+    out->sun_g = in.sin_elev; /* direct and diffuse light jump at sunrise and sunset */
   }
   out->rho_atm = saren_site_vapour_density(f->site, ls);
   out->pressure = saren_site_pressure(f->site, ls);

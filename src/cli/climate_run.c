@@ -1,0 +1,175 @@
+/* climate_run.c — keys of `saren climate`, the one-year runner shared by the
+ * command, `saren bench climate` and its tolerance sweep. */
+#include "climate_run.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "saren/orbit.h"
+
+int climate_keys(climate_opts *o, saren_key *keys, int max) {
+  memset(o, 0, sizeof *o);
+  int n = saren_site_keys(&o->site, keys, max);
+  if (n < 0) return -1;
+  o->def = saren_default_climate_def();
+  o->years = 1;
+  o->output_interval = SAREN_MARS_SOL_S / 10.0;
+  o->spinup_max = 10;
+  o->spinup_tol = 0.1;
+  o->bench_runs = 3;
+  o->bench_mode = 0;
+  o->bench_check = 1;
+  o->bench_ref_rtol = 1e-8;
+  o->bench_cap_s = 20.0;
+  saren_climate_def *d = &o->def;
+  const saren_key own[] = {
+      {"run.output", SAREN_KEY_STRING, o->output, 0, 0, NULL, "", "output NetCDF file (default runs/out/climate_<site file name>.nc)", 0},
+      {"run.years", SAREN_KEY_INT, &o->years, 1, 20, NULL, "Mars years", "years written after the spin-up", 0},
+      {"run.output_interval", SAREN_KEY_DOUBLE, &o->output_interval, 60, 1e7, NULL, "s", "interval of the NetCDF records (a tenth of a sol)", 0},
+      {"run.forcing", SAREN_KEY_ENUM, &d->forcing, 0, 0, "diurnal|sol-mean", "", "diurnal cycle, or sol-averaged insolation", 0},
+      {"run.rtol", SAREN_KEY_DOUBLE, &d->rtol, 1e-12, 1e-1, NULL, "", "CVODE relative tolerance (docs/climate-numerics.md)", 0},
+      {"run.atol", SAREN_KEY_DOUBLE, &d->atol, 1e-14, 1e-1, NULL, "", "CVODE absolute tolerance, fraction of the scales 100 K, rho_sat,ice(210 K), w(1e-18 m^3)", 0},
+      {"run.solver", SAREN_KEY_ENUM, &d->solver, 0, 0, "band|dense", "", "linear solver of the Newton iteration", 0},
+      {"run.layers", SAREN_KEY_INT, &d->layers, 3, 200, NULL, "", "number of layers (geometric grid)", 0},
+      {"run.dz_top", SAREN_KEY_DOUBLE, &d->dz_top, 1e-5, 0.1, NULL, "m", "thickness of the top layer", 0},
+      {"run.depth", SAREN_KEY_DOUBLE, &d->depth, 0.05, 20, NULL, "m", "depth of the column bottom (annual skin depth ~1 m)", 0},
+      {"run.max_step", SAREN_KEY_DOUBLE, &d->max_step, 0, 1e7, NULL, "s", "largest CVODE step (0: none)", 0},
+      {"run.flat_column", SAREN_KEY_BOOL, &d->flat_column, 0, 1, NULL, "", "integrate the flat surroundings for the terrain IR (design §2)", 0},
+      {"run.spinup_max", SAREN_KEY_INT, &o->spinup_max, 1, 50, NULL, "Mars years", "most spin-up years", 0},
+      {"run.spinup_tol", SAREN_KEY_DOUBLE, &o->spinup_tol, 1e-6, 10, NULL, "K", "spin-up ends when the sol-mean bottom temperature of the last sol repeats within this", 0},
+      {"run.v_init", SAREN_KEY_DOUBLE, &d->v_init, 0, 1e-15, NULL, "m^3", "initial bridge volume in every layer", 0},
+      {"bridge.coordination", SAREN_KEY_DOUBLE, &d->coordination, 1, 14, NULL, "", "contacts per grain (6: random packing, German 2014)", 0},
+      {"bridge.exchange_factor", SAREN_KEY_DOUBLE, &d->exchange_factor, 1e-9, 1e3, NULL, "", "factor on the diffusion-limited exchange rate", 0},
+      {"bridge.a_min", SAREN_KEY_DOUBLE, &d->a_min, 1e-9, 1e-4, NULL, "m", "smallest exchange radius of a bridge (roughness scale)", 0},
+      {"bridge.surface_tension", SAREN_KEY_DOUBLE, &d->surface_tension, 0.01, 0.2, NULL, "N/m", "water surface tension for the Kelvin radius", 0},
+      {"bridge.capillary_freeze", SAREN_KEY_DOUBLE, &d->capillary_freeze, 150, 280, NULL, "K", "capillary mode: freezing temperature of the bridges", 0},
+      {"vapour.diffusivity", SAREN_KEY_DOUBLE, &d->diffusivity, 1e-6, 1, NULL, "m^2/s", "H2O-CO2 diffusion coefficient at 200 K, 600 Pa (parameters.md)", 0},
+      {"bench.runs", SAREN_KEY_INT, &o->bench_runs, 1, 50, NULL, "", "bench: timed runs (the median is reported)", 0},
+      {"bench.mode", SAREN_KEY_ENUM, &o->bench_mode, 0, 0, "time|sweep", "", "bench: time the default, or the tolerance/solver sweep of docs/climate-numerics.md", 0},
+      {"bench.check", SAREN_KEY_BOOL, &o->bench_check, 0, 1, NULL, "", "bench: compare with a tight reference run", 0},
+      {"bench.ref_rtol", SAREN_KEY_DOUBLE, &o->bench_ref_rtol, 1e-12, 1e-4, NULL, "", "bench: rtol of the reference run", 0},
+      {"bench.cap", SAREN_KEY_DOUBLE, &o->bench_cap_s, 1, 3600, NULL, "s", "sweep: wall-time cap of a GSL rkf45 run", 0},
+  };
+  int nown = (int)(sizeof own / sizeof own[0]);
+  if (n + nown > max) return -1;
+  memcpy(keys + n, own, sizeof own);
+  return n + nown;
+}
+
+void year_record_free(year_record *r) {
+  free(r->v1);
+  free(r->v5);
+  free(r->ev1);
+  free(r->ev5);
+  memset(r, 0, sizeof *r);
+}
+
+static double wall_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int layer_of_depth(const saren_climate *c, double z) {
+  double top = 0;
+  for (int j = 0; j < saren_climate_layers(c); j++) {
+    top += saren_climate_layer_thickness(c, j);
+    if (z < top) return j;
+  }
+  return saren_climate_layers(c) - 1;
+}
+
+static void push_event(double **v, int *n, int *cap, double x) {
+  if (*n >= *cap) {
+    int nc = *cap ? 2 * *cap : 64;
+    double *p = realloc(*v, sizeof(double) * (size_t)nc);
+    if (!p) return;
+    *v = p;
+    *cap = nc;
+  }
+  (*v)[(*n)++] = x;
+}
+
+#include "climate/column.h" /* saren_climate_set_state */
+
+int climate_run_year(const saren_site *site, const saren_climate_def *def, double t0, const double *y,
+                     const signed char *phase, double dt, year_record *rec, saren_error *err) {
+  memset(rec, 0, sizeof *rec);
+  saren_climate_def d = *def;
+  d.t_start = t0;
+  saren_climate *c = saren_climate_create(site, &d, err);
+  if (!c) return 1;
+  if (y && saren_climate_set_state(c, y, phase, err) != SAREN_OK) { saren_climate_destroy(c); return 1; }
+  int n = (int)floor(SAREN_MARS_YEAR_S / dt + 1e-9);
+  rec->n = n;
+  rec->v1 = calloc((size_t)n, sizeof(double));
+  rec->v5 = calloc((size_t)n, sizeof(double));
+  int j1 = layer_of_depth(c, 0.01), j5 = layer_of_depth(c, 0.05);
+  signed char ph[256];
+  saren_climate_profiles(c, NULL, NULL, NULL, ph);
+  int p1 = ph[j1], p5 = ph[j5];
+  double w0 = wall_now();
+  int rc = 0;
+  for (int i = 0; i < n && !rc; i++) {
+    double tt = t0 + (i + 1) * dt;
+    while (saren_climate_time(c) < tt) {
+      double te;
+      int kind;
+      if (saren_climate_advance_to_event(c, tt, &te, &kind, err) != SAREN_OK) { rc = 1; break; }
+      if (kind != SAREN_EVENT_NONE) {
+        int q1 = saren_climate_phase_at_depth(c, 0.01), q5 = saren_climate_phase_at_depth(c, 0.05);
+        if (p1 == SAREN_PHASE_LIQUID && q1 == SAREN_PHASE_ABSENT) push_event(&rec->ev1, &rec->ne1, &rec->cap1, saren_climate_ls(c));
+        if (p5 == SAREN_PHASE_LIQUID && q5 == SAREN_PHASE_ABSENT) push_event(&rec->ev5, &rec->ne5, &rec->cap5, saren_climate_ls(c));
+        p1 = q1;
+        p5 = q5;
+      }
+    }
+    rec->v1[i] = saren_climate_volume_at_depth(c, 0.01);
+    rec->v5[i] = saren_climate_volume_at_depth(c, 0.05);
+  }
+  rec->wall_s = wall_now() - w0;
+  rec->stats = saren_climate_get_stats(c);
+  saren_climate_destroy(c);
+  return rc;
+}
+
+static double ls_diff(double a, double b) {
+  double d = fmod(a - b + 540.0, 360.0) - 180.0;
+  return fabs(d);
+}
+
+void climate_compare(const year_record *rec, const year_record *ref, double *ev1, double *ev5, double *els,
+                     int *nmismatch) {
+  double m1 = 0, m5 = 0, e1 = 0, e5 = 0;
+  int n = rec->n < ref->n ? rec->n : ref->n;
+  for (int i = 0; i < n; i++) {
+    if (ref->v1[i] > m1) m1 = ref->v1[i];
+    if (ref->v5[i] > m5) m5 = ref->v5[i];
+  }
+  for (int i = 0; i < n; i++) {
+    double a = fabs(rec->v1[i] - ref->v1[i]), b = fabs(rec->v5[i] - ref->v5[i]);
+    if (a > e1) e1 = a;
+    if (b > e5) e5 = b;
+  }
+  *ev1 = m1 > 0 ? e1 / m1 : e1;
+  *ev5 = m5 > 0 ? e5 / m5 : e5;
+  double worst = 0;
+  const double *A[2] = {rec->ev1, rec->ev5}, *B[2] = {ref->ev1, ref->ev5};
+  int na[2] = {rec->ne1, rec->ne5}, nb[2] = {ref->ne1, ref->ne5};
+  int mism = 0;
+  for (int k = 0; k < 2; k++) {
+    mism += abs(na[k] - nb[k]);
+    for (int i = 0; i < nb[k]; i++) {
+      double best = 1e9;
+      for (int m = 0; m < na[k]; m++) {
+        double dd = ls_diff(A[k][m], B[k][i]);
+        if (dd < best) best = dd;
+      }
+      if (na[k] > 0 && best > worst) worst = best;
+    }
+  }
+  *els = worst;
+  *nmismatch = mism;
+}

@@ -1,0 +1,55 @@
+/* climate_run.h — private to src/cli: keys of `saren climate` / `saren bench
+ * climate` and a one-year runner shared by the command, the benchmark and the
+ * tolerance sweep. */
+#ifndef SAREN_CLI_CLIMATE_RUN_H
+#define SAREN_CLI_CLIMATE_RUN_H
+
+#include "saren/climate.h"
+#include "saren/config.h"
+#include "saren/site.h"
+
+#define CLIMATE_MAX_KEYS (SAREN_SITE_NKEYS + 40)
+
+typedef struct climate_opts {
+  saren_site site;
+  saren_climate_def def;
+  char output[SAREN_STR_MAX];
+  int years;
+  double output_interval;
+  int spinup_max;
+  double spinup_tol;
+  /* bench */
+  int bench_runs;
+  int bench_mode;     /* 0 time, 1 sweep */
+  int bench_check;    /* 1: compare with a tight reference */
+  double bench_ref_rtol;
+  double bench_cap_s; /* wall-time cap of a GSL rkf45 run */
+} climate_opts;
+
+/* Fill defaults and keys; returns the number of keys. */
+int climate_keys(climate_opts *o, saren_key *keys, int max);
+
+/* Record of one year: V at 1 and 5 cm every `dt`, and the Ls of the drying
+ * (LIQUID -> ABSENT) events of the layers holding 1 and 5 cm. */
+typedef struct year_record {
+  int n;
+  double *v1, *v5;
+  int ne1, ne5, cap1, cap5;
+  double *ev1, *ev5; /* Ls of drying events */
+  double wall_s;
+  saren_climate_stats stats;
+} year_record;
+
+void year_record_free(year_record *r);
+
+/* Integrate [t0, t0 + year) from state (y, phase) (NULL: the def's initial
+ * state), recording every dt. Returns 0 on success; err filled otherwise. */
+int climate_run_year(const saren_site *site, const saren_climate_def *def, double t0, const double *y,
+                     const signed char *phase, double dt, year_record *rec, saren_error *err);
+
+/* Errors of rec against ref: max |V - V_ref| / max V_ref at 1 and 5 cm, max |ΔLs|
+ * of the drying events (matched by nearest), count mismatch. */
+void climate_compare(const year_record *rec, const year_record *ref, double *ev1, double *ev5, double *els,
+                     int *nmismatch);
+
+#endif

@@ -1,0 +1,5 @@
+saren_test(test_climate_laws test_climate_laws.c)
+saren_test(test_climate_heat test_climate_heat.c)
+saren_test(test_climate_bridge test_climate_bridge.c)
+saren_test(test_climate_hard test_climate_hard.c)
+add_test(NAME test_climate_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_climate_cli.sh ${SAREN_EXE} ${CF_CHECK} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

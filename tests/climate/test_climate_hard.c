@@ -1,0 +1,140 @@
+/* Hard cases of issue 3 §5: each must complete without a CVODE failure
+ * (recovered restarts are counted and reported). Solver counters are printed.
+ *  a. a diurnal year at Palikir with fast vapour diffusion (tortuosity 1,
+ *     diffusivity x3): stiffness ratio (fastest rate / diurnal frequency) >= 1e7;
+ *  b. repeated deliquescence/efflorescence within one sol (8 RH cycles);
+ *  c. V -> 0 (air at RH 1e-3 dries a brine) and RH -> 1 (ice saturation at 272 K, a_w ~ 0.99);
+ *  d. a cold site frozen all year (Palikir at 85 S with the eutectic at 295 K):
+ *     every layer frozen at every sample, water content unchanged. */
+#include <stdlib.h>
+
+#include "check.h"
+#include "climate_fixture.h"
+#include "saren/site.h"
+
+static void report(const char *name, const saren_climate *c) {
+  saren_climate_stats s = saren_climate_get_stats(c);
+  printf("%s: %ld steps, %ld RHS + %ld Jacobian-RHS, %ld Jacobians, %ld error-test and %ld nonlinear failures, "
+         "%ld root events, %ld phase switches, %ld recovered restarts, stiffness ratio %.3g\n",
+         name, s.steps, s.rhs_evals, s.rhs_evals_jac, s.jac_evals, s.err_test_fails, s.nonlin_fails, s.root_events,
+         s.phase_switches, s.recoveries, s.stiffness_ratio);
+}
+
+static double osc_rh(double t) { return 0.45 + 0.40 * sin(2 * M_PI * 8 * t / SAREN_MARS_SOL_S); }
+
+int main(void) {
+  saren_error err = {0};
+  /* ---- a ---- */
+  {
+    saren_site site;
+    char *ov[] = {"surface.tortuosity=1"};
+    CHECK(saren_site_load("climate/palikir.ini", 1, ov, &site, &err) == SAREN_OK, "palikir loads (%s)", err.msg);
+    saren_climate_def d = saren_default_climate_def();
+    d.diffusivity *= 3;
+    saren_climate *c = saren_climate_create(&site, &d, &err);
+    CHECK(c != NULL, "column created (%s)", err.msg);
+    if (c) {
+      CHECK(saren_climate_get_stats(c).stiffness_ratio >= 1e7, "stiffness ratio %.3g >= 1e7", saren_climate_get_stats(c).stiffness_ratio);
+      CHECK(saren_climate_advance(c, SAREN_MARS_YEAR_S, &err) == SAREN_OK, "diurnal year with fast diffusion (%s)", err.msg);
+      report("a. fast diffusion year", c);
+      saren_climate_destroy(c);
+    }
+    saren_site_free(&site);
+  }
+  /* ---- b ---- */
+  {
+    col_params p = fix_params(COL_HEAT_OFF, COL_VAPOUR_OPEN);
+    fix_forcing f = fix_default_forcing();
+    f.t_ref = 250;
+    f.rh_liq = osc_rh;
+    saren_climate_def d = saren_default_climate_def();
+    d.layers = 8;
+    d.depth = 0.02;
+    d.t_init = 250;
+    saren_climate *c = saren_climate_create_custom(&p, &d, fix_force, &f, &err);
+    int nwet = 0, ndry = 0;
+    while (c && saren_climate_time(c) < SAREN_MARS_SOL_S) {
+      double te;
+      int kind;
+      if (saren_climate_advance_to_event(c, SAREN_MARS_SOL_S, &te, &kind, &err) != SAREN_OK) break;
+      if (kind == SAREN_EVENT_WETTING && saren_climate_event_layer(c) == 0) nwet++;
+      if (kind == SAREN_EVENT_DRYING && saren_climate_event_layer(c) == 0) ndry++;
+    }
+    CHECK(c && saren_climate_time(c) >= SAREN_MARS_SOL_S, "one sol of 8 RH cycles completed (%s)", err.msg);
+    CHECK(nwet >= 7 && ndry >= 7, "top layer deliquesced %d and effloresced %d times in one sol", nwet, ndry);
+    if (c) report("b. repeated switches", c);
+    saren_climate_destroy(c);
+  }
+  /* ---- c ---- */
+  {
+    col_params p = fix_params(COL_HEAT_OFF, COL_VAPOUR_OPEN);
+    fix_forcing f = fix_default_forcing();
+    f.t_ref = 250;
+    f.rh_const = 0.7;
+    saren_climate_def d = saren_default_climate_def();
+    d.layers = 8;
+    d.depth = 0.02;
+    d.t_init = 250;
+    saren_climate *c = saren_climate_create_custom(&p, &d, fix_force, &f, &err);
+    CHECK(c && saren_climate_advance(c, 2000, &err) == SAREN_OK, "brine formed at RH 0.7 (%s)", err.msg);
+    double v0 = c ? saren_climate_volume_at_depth(c, 0.001) : 0;
+    f.rh_const = 1e-3;
+    if (c) saren_climate_set_state(c, saren_climate_state(c), NULL, &err);
+    double vmin = 1;
+    for (int i = 1; i <= 200 && c; i++) {
+      if (saren_climate_advance(c, 2000 + 50.0 * i, &err) != SAREN_OK) { CHECK(0, "drying: %s", err.msg); break; }
+      double v = saren_climate_volume_at_depth(c, 0.001);
+      if (v < vmin) vmin = v;
+    }
+    CHECK(c && vmin >= 0 && saren_climate_volume_at_depth(c, 0.001) < 1e-6 * v0, "V -> 0 at RH 1e-3 (V %.3g of %.3g), never negative",
+          c ? saren_climate_volume_at_depth(c, 0.001) : 0, v0);
+    if (c) report("c. very dry", c);
+    saren_climate_destroy(c);
+
+    f.t_ref = 272;
+    f.rh_const = 0.99;
+    d.t_init = 272;
+    c = saren_climate_create_custom(&p, &d, fix_force, &f, &err);
+    CHECK(c && saren_climate_advance(c, 5 * SAREN_MARS_SOL_S, &err) == SAREN_OK, "RH_liq 0.99 at 272 K for 5 sols (%s)", err.msg);
+    if (c) {
+      double V = saren_climate_volume_at_depth(c, 0.0005);
+      /* ideal solution at a_w = 0.99: n_w = 3 n_s 99 */
+      /* the pore is capped at ice saturation (RH_liq = p_ice/p_liq ~ 0.99 at 272 K) */
+      const double *y = saren_climate_state(c);
+      double aw = y[1] / saren_vapour_density(saren_psat_liquid(272), 272);
+      double Vex = 3 * 2e-14 * aw / (1 - aw) * SAREN_M_WATER / SAREN_RHO_WATER;
+      CHECK(fabs(V / Vex - 1) < 0.02, "dilute bridge at the ideal-solution equilibrium of the pore (V %.4g, a_w %.4f gives %.4g)", V, aw, Vex);
+      report("c. near saturation", c);
+    }
+    saren_climate_destroy(c);
+  }
+  /* ---- d ---- */
+  {
+    saren_site site;
+    char *ov[] = {"site.latitude=-85", "salt.eutectic=295"};
+    CHECK(saren_site_load("climate/palikir.ini", 2, ov, &site, &err) == SAREN_OK, "cold palikir loads (%s)", err.msg);
+    saren_climate_def d = saren_default_climate_def();
+    d.v_init = 1e-18;
+    saren_climate *c = saren_climate_create(&site, &d, &err);
+    CHECK(c != NULL, "cold column created (%s)", err.msg);
+    int all_frozen = 1;
+    double dv = 0, tmax = 0;
+    for (int s = 1; s <= 669 && c; s++) {
+      if (saren_climate_advance(c, s * SAREN_MARS_SOL_S, &err) != SAREN_OK) { CHECK(0, "cold year: %s", err.msg); break; }
+      signed char ph[64];
+      double V[64], T[64];
+      saren_climate_profiles(c, T, NULL, V, ph);
+      for (int j = 0; j < saren_climate_layers(c); j++) {
+        if (ph[j] != SAREN_PHASE_FROZEN) all_frozen = 0;
+        if (fabs(V[j] - 1e-18) > dv) dv = fabs(V[j] - 1e-18);
+        if (T[j] > tmax) tmax = T[j];
+      }
+    }
+    CHECK(all_frozen && saren_climate_get_stats(c).phase_switches == 0, "every layer frozen all year (no phase switch; T max at midnight %.1f K)", tmax);
+    CHECK(dv <= 1e-12 * 1e-18, "bridge volume unchanged all year (max change %.3g m^3)", dv);
+    if (c) report("d. cold site", c);
+    saren_climate_destroy(c);
+    saren_site_free(&site);
+  }
+  return check_done();
+}
