@@ -6,6 +6,10 @@
 /* Numerical defaults chosen from the stiffness/time-step study (docs/performance.md). */
 #define DEFAULT_K 10.0          /* N/m */
 #define DEFAULT_TC_PER_DT 50.0  /* design §1: dt ~ t_c/50 */
+/* Rolling friction calibrated as the paper did (§3.3): the mu_r that gives
+ * 30 deg dry at mu = 0.6 on Mars. Table 1's 0.075 gives 26-28 deg here
+ * (docs/repose.md, docs/data/points_calib.csv). */
+#define DEFAULT_MU_R 0.1
 #define DEFAULT_CELL 2.0        /* paper §3.3: one grain per 2 d_max cell */
 /* Sleeping during the fall: grains slower than 0.01 sqrt(g d) (the at-rest
  * speed) for sqrt(d/g) sleep; theta_r unchanged within the seed spread
@@ -17,6 +21,7 @@ int dem_keys(dem_opts *o, saren_key *keys, const char *default_output) {
   memset(o, 0, sizeof *o);
   o->def = saren_default_repose_def();
   o->def.world.k = DEFAULT_K;
+  o->def.world.mu_r = DEFAULT_MU_R;
   o->def.cell_size = DEFAULT_CELL;
   o->def.sleep_speed = DEFAULT_SLEEP_SPEED;
   o->def.sleep_time = DEFAULT_SLEEP_TIME;
@@ -45,7 +50,7 @@ int dem_keys(dem_opts *o, saren_key *keys, const char *default_output) {
   K("contact.kt_ratio", SAREN_KEY_DOUBLE, &w->kt_ratio, 1e-3, 10, NULL, "", "k_t / k (paper Table 1: 0.25)");
   K("contact.damping", SAREN_KEY_DOUBLE, &w->damping, 0, 100, NULL, "", "eta = damping sqrt(m_min k) (paper Table 1: 1.8)");
   K("contact.mu", SAREN_KEY_DOUBLE, &w->mu, 0, 10, NULL, "", "sliding friction (paper §3.3: 0.6)");
-  K("contact.mu_r", SAREN_KEY_DOUBLE, &w->mu_r, 0, 10, NULL, "", "rolling friction (paper §3.3: 0.075)");
+  K("contact.mu_r", SAREN_KEY_DOUBLE, &w->mu_r, 0, 10, NULL, "", "rolling friction (paper §3.3: 0.075; calibrated to 30 deg dry: 0.1, docs/repose.md)");
   K("integrator.tc_per_dt", SAREN_KEY_DOUBLE, &o->tc_per_dt, 2, 1e6, NULL, "", "t_c / dt, t_c = pi sqrt(m_min/2/k) (design §1: 50)");
   K("integrator.skin", SAREN_KEY_DOUBLE, &w->skin, 0, 1, NULL, "m", "neighbour-list skin; 0 = 0.2 r_max");
   K("prep.cell_size", SAREN_KEY_DOUBLE, &d->cell_size, 1, 10, NULL, "d_max", "generation cell size (paper §3.3: 2)");
