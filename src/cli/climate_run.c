@@ -23,6 +23,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
   o->bench_check = 1;
   o->bench_ref_rtol = 1e-8;
   o->bench_cap_s = 20.0;
+  o->bench_sols = 67;
   saren_climate_def *d = &o->def;
   const saren_key own[] = {
       {"run.output", SAREN_KEY_STRING, o->output, 0, 0, NULL, "", "output NetCDF file (default runs/out/climate_<site file name>.nc)", 0},
@@ -51,6 +52,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
       {"bench.check", SAREN_KEY_BOOL, &o->bench_check, 0, 1, NULL, "", "bench: compare with a tight reference run", 0},
       {"bench.ref_rtol", SAREN_KEY_DOUBLE, &o->bench_ref_rtol, 1e-12, 1e-4, NULL, "", "bench: rtol of the reference run", 0},
       {"bench.cap", SAREN_KEY_DOUBLE, &o->bench_cap_s, 1, 3600, NULL, "s", "sweep: wall-time cap of a GSL rkf45 run", 0},
+      {"bench.sols", SAREN_KEY_INT, &o->bench_sols, 1, 2000, NULL, "sols", "sweep: length of each run", 0},
   };
   int nown = (int)(sizeof own / sizeof own[0]);
   if (n + nown > max) return -1;
@@ -66,13 +68,19 @@ void year_record_free(year_record *r) {
   memset(r, 0, sizeof *r);
 }
 
-static double wall_now(void) {
+double climate_wall_now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static int layer_of_depth(const saren_climate *c, double z) {
+double climate_cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+int climate_layer_of_depth(const saren_climate *c, double z) {
   double top = 0;
   for (int j = 0; j < saren_climate_layers(c); j++) {
     top += saren_climate_layer_thickness(c, j);
@@ -94,23 +102,23 @@ static void push_event(double **v, int *n, int *cap, double x) {
 
 #include "climate/column.h" /* saren_climate_set_state */
 
-int climate_run_year(const saren_site *site, const saren_climate_def *def, double t0, const double *y,
-                     const signed char *phase, double dt, year_record *rec, saren_error *err) {
+int climate_run_span(const saren_site *site, const saren_climate_def *def, double t0, const double *y,
+                     const signed char *phase, double dt, double span, year_record *rec, saren_error *err) {
   memset(rec, 0, sizeof *rec);
   saren_climate_def d = *def;
   d.t_start = t0;
   saren_climate *c = saren_climate_create(site, &d, err);
   if (!c) return 1;
   if (y && saren_climate_set_state(c, y, phase, err) != SAREN_OK) { saren_climate_destroy(c); return 1; }
-  int n = (int)floor(SAREN_MARS_YEAR_S / dt + 1e-9);
+  int n = (int)floor(span / dt + 1e-9);
   rec->n = n;
   rec->v1 = calloc((size_t)n, sizeof(double));
   rec->v5 = calloc((size_t)n, sizeof(double));
-  int j1 = layer_of_depth(c, 0.01), j5 = layer_of_depth(c, 0.05);
+  int j1 = climate_layer_of_depth(c, 0.01), j5 = climate_layer_of_depth(c, 0.05);
   signed char ph[256];
   saren_climate_profiles(c, NULL, NULL, NULL, ph);
   int p1 = ph[j1], p5 = ph[j5];
-  double w0 = wall_now();
+  double w0 = climate_wall_now(), c0 = climate_cpu_now();
   int rc = 0;
   for (int i = 0; i < n && !rc; i++) {
     double tt = t0 + (i + 1) * dt;
@@ -129,7 +137,9 @@ int climate_run_year(const saren_site *site, const saren_climate_def *def, doubl
     rec->v1[i] = saren_climate_volume_at_depth(c, 0.01);
     rec->v5[i] = saren_climate_volume_at_depth(c, 0.05);
   }
-  rec->wall_s = wall_now() - w0;
+  rec->wall_s = climate_wall_now() - w0;
+  rec->cpu_s = climate_cpu_now() - c0;
+  rec->t_reached = saren_climate_time(c);
   rec->stats = saren_climate_get_stats(c);
   saren_climate_destroy(c);
   return rc;

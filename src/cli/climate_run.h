@@ -7,6 +7,7 @@
 #include "saren/climate.h"
 #include "saren/config.h"
 #include "saren/site.h"
+#include "saren/orbit.h"
 
 #define CLIMATE_MAX_KEYS (SAREN_SITE_NKEYS + 40)
 
@@ -24,6 +25,7 @@ typedef struct climate_opts {
   int bench_check;    /* 1: compare with a tight reference */
   double bench_ref_rtol;
   double bench_cap_s; /* wall-time cap of a GSL rkf45 run */
+  int bench_sols;     /* sweep: sols per run */
 } climate_opts;
 
 /* Fill defaults and keys; returns the number of keys. */
@@ -36,16 +38,23 @@ typedef struct year_record {
   double *v1, *v5;
   int ne1, ne5, cap1, cap5;
   double *ev1, *ev5; /* Ls of drying events */
-  double wall_s;
+  double wall_s, cpu_s;
+  double t_reached;  /* end of the run (GSL runs may stop at the wall-time cap) */
   saren_climate_stats stats;
 } year_record;
 
 void year_record_free(year_record *r);
 
-/* Integrate [t0, t0 + year) from state (y, phase) (NULL: the def's initial
+/* Integrate [t0, t0 + span) from state (y, phase) (NULL: the def's initial
  * state), recording every dt. Returns 0 on success; err filled otherwise. */
-int climate_run_year(const saren_site *site, const saren_climate_def *def, double t0, const double *y,
-                     const signed char *phase, double dt, year_record *rec, saren_error *err);
+int climate_run_span(const saren_site *site, const saren_climate_def *def, double t0, const double *y,
+                     const signed char *phase, double dt, double span, year_record *rec, saren_error *err);
+#define climate_run_year(site, def, t0, y, ph, dt, rec, err) \
+  climate_run_span(site, def, t0, y, ph, dt, SAREN_MARS_YEAR_S, rec, err)
+double climate_cpu_now(void);
+double climate_wall_now(void);
+/* Layer holding depth z. */
+int climate_layer_of_depth(const saren_climate *c, double z);
 
 /* Errors of rec against ref: max |V - V_ref| / max V_ref at 1 and 5 cm, max |ΔLs|
  * of the drying events (matched by nearest), count mismatch. */

@@ -1,8 +1,281 @@
-/* climate_sweep.c — `saren bench climate bench.mode=sweep`: placeholder until the sweep lands. */
+/* climate_sweep.c — `saren bench climate [SITE.ini] bench.mode=sweep`: the
+ * speed-against-error study of docs/climate-numerics.md, regenerable.
+ *
+ * Start state: a sol-mean spin-up year then 10 diurnal sols (not timed). Every
+ * run then integrates bench.sols sols with diurnal forcing from that state,
+ * sampling V at 1 and 5 cm every run.output_interval and recording the Ls of
+ * the drying events of the layers holding 1 and 5 cm. Errors are against a
+ * CVODE band run at bench.ref_rtol: max |V − V_ref| / max V_ref, and the
+ * largest |ΔLs| between matched drying events. Runs:
+ *   CVODE band, rtol 1e-3 … 1e-8 (atol = rtol/10);
+ *   CVODE dense at 1e-4 and 1e-6;
+ *   sol-mean forcing (CVODE band, default rtol) against the diurnal reference;
+ *   GSL odeiv2 msbdf (dense DQ Jacobian) and rkf45, capped at bench.cap seconds.
+ * GSL has no root finding: phases are switched at the end of the step in which
+ * a root function changed sign (event times within one step), then the stepper
+ * is reset. */
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "cli.h"
+#include "climate/column.h"
 #include "climate_run.h"
 
+typedef struct gctx {
+  saren_climate *c;
+  int n;
+  double *f0, *f1, *yt;
+} gctx;
+
+static int g_f(double t, const double y[], double dydt[], void *p) {
+  gctx *g = p;
+  saren_climate_rhs(g->c, t, y, dydt);
+  for (int i = 0; i < g->n; i++)
+    if (!isfinite(dydt[i])) return GSL_EBADFUNC;
+  return GSL_SUCCESS;
+}
+
+/* dense difference-quotient Jacobian and df/dt */
+static int g_jac(double t, const double y[], double *dfdy, double dfdt[], void *p) {
+  gctx *g = p;
+  int n = g->n;
+  saren_climate_rhs(g->c, t, y, g->f0);
+  memcpy(g->yt, y, sizeof(double) * (size_t)n);
+  for (int j = 0; j < n; j++) {
+    double h = 1.5e-8 * (fabs(y[j]) > 1e-30 ? fabs(y[j]) : 1e-12) + 1e-30;
+    g->yt[j] = y[j] + h;
+    saren_climate_rhs(g->c, t, g->yt, g->f1);
+    for (int i = 0; i < n; i++) dfdy[i * n + j] = (g->f1[i] - g->f0[i]) / h;
+    g->yt[j] = y[j];
+  }
+  double ht = 1e-3;
+  saren_climate_rhs(g->c, t + ht, y, g->f1);
+  for (int i = 0; i < n; i++) dfdt[i] = (g->f1[i] - g->f0[i]) / ht;
+  return GSL_SUCCESS;
+}
+
+static void push(double **v, int *n, int *cap, double x) {
+  if (*n >= *cap) {
+    int nc = *cap ? 2 * *cap : 64;
+    double *p = realloc(*v, sizeof(double) * (size_t)nc);
+    if (!p) return;
+    *v = p;
+    *cap = nc;
+  }
+  (*v)[(*n)++] = x;
+}
+
+/* one GSL run; returns 0 on completion, 1 on error, 2 if capped */
+static int gsl_run(const saren_site *site, const saren_climate_def *def, double t0, const double *y0,
+                   const signed char *ph0, double dt, double span, const gsl_odeiv2_step_type *T, double cap_s,
+                   year_record *rec, saren_error *err) {
+  memset(rec, 0, sizeof *rec);
+  saren_climate_def d = *def;
+  d.t_start = t0;
+  saren_climate *c = saren_climate_create(site, &d, err);
+  if (!c) return 1;
+  saren_climate_set_state(c, y0, ph0, err);
+  int n = saren_climate_layers(c) * saren_climate_nv(c), nr = saren_climate_nroots(c);
+  gctx g = {c, n, malloc(sizeof(double) * (size_t)n), malloc(sizeof(double) * (size_t)n), malloc(sizeof(double) * (size_t)n)};
+  double *y = malloc(sizeof(double) * (size_t)n), *scale = malloc(sizeof(double) * (size_t)n);
+  double *ga = malloc(sizeof(double) * (size_t)nr), *gb = malloc(sizeof(double) * (size_t)nr);
+  int *dir = malloc(sizeof(int) * (size_t)nr);
+  memcpy(y, y0, sizeof(double) * (size_t)n);
+  /* absolute tolerance per unknown as in cvode.c, expressed relative to atol */
+  double sR = saren_vapour_density(saren_psat_ice(210.0), 210.0), sW = 1e-18 * SAREN_RHO_WATER * saren_climate_contacts(c);
+  int nv = saren_climate_nv(c);
+  for (int i = 0; i < n; i++) scale[i] = (i % nv == 1) ? sR : (i % nv == 2) ? sW : 100.0;
+  gsl_odeiv2_system sys = {g_f, g_jac, (size_t)n, &g};
+  /* the driver wires stepper, control and evolve together (msbdf needs it) */
+  gsl_odeiv2_driver *drv = gsl_odeiv2_driver_alloc_scaled_new(&sys, T, 1.0, d.atol, d.rtol, 1.0, 0.0, scale);
+  gsl_odeiv2_step *s = drv->s;
+  gsl_odeiv2_control *con = drv->c;
+  gsl_odeiv2_evolve *e = drv->e;
+  int ns = (int)floor(span / dt + 1e-9);
+  rec->n = ns;
+  rec->v1 = calloc((size_t)ns, sizeof(double));
+  rec->v5 = calloc((size_t)ns, sizeof(double));
+  int j1 = climate_layer_of_depth(c, 0.01), j5 = climate_layer_of_depth(c, 0.05);
+  double t = t0, h = 1.0;
+  int rc = 0;
+  long steps = 0;
+  double w0 = climate_wall_now(), cpu0 = climate_cpu_now();
+  saren_climate_roots(c, t, y, ga);
+  for (int i = 0; i < ns && !rc; i++) {
+    double t1 = t0 + (i + 1) * dt;
+    while (t < t1) {
+      int st = gsl_odeiv2_evolve_apply(e, con, s, &sys, &t, t1, &h, y);
+      if (st != GSL_SUCCESS) {
+        saren_fail(err, SAREN_ESOLVER, "GSL %s failed at t = %.6g s: %s", gsl_odeiv2_step_name(s), t, gsl_strerror(st));
+        rc = 1;
+        break;
+      }
+      steps++;
+      saren_climate_roots(c, t, y, gb);
+      int any = 0;
+      for (int k = 0; k < nr; k++) {
+        dir[k] = (ga[k] < 0 && gb[k] >= 0) ? 1 : (ga[k] >= 0 && gb[k] < 0) ? -1 : 0;
+        any |= dir[k];
+      }
+      if (any) {
+        signed char before[256];
+        saren_climate_put_state(c, t, y);
+        saren_climate_profiles(c, NULL, NULL, NULL, before);
+        int kind, layer;
+        if (saren_climate_apply_roots(c, y, dir, &kind, &layer)) {
+          signed char after[256];
+          saren_climate_profiles(c, NULL, NULL, NULL, after);
+          double ls = saren_orbit_ls(t);
+          if (before[j1] == SAREN_PHASE_LIQUID && after[j1] == SAREN_PHASE_ABSENT) push(&rec->ev1, &rec->ne1, &rec->cap1, ls);
+          if (before[j5] == SAREN_PHASE_LIQUID && after[j5] == SAREN_PHASE_ABSENT) push(&rec->ev5, &rec->ne5, &rec->cap5, ls);
+          gsl_odeiv2_evolve_reset(e);
+          gsl_odeiv2_step_reset(s);
+        }
+        saren_climate_roots(c, t, y, gb);
+      }
+      memcpy(ga, gb, sizeof(double) * (size_t)nr);
+      if ((steps & 255) == 0 && climate_wall_now() - w0 > cap_s) { rc = 2; break; }
+    }
+    if (rc) break;
+    saren_climate_put_state(c, t, y);
+    rec->v1[i] = saren_climate_volume_at_depth(c, 0.01);
+    rec->v5[i] = saren_climate_volume_at_depth(c, 0.05);
+  }
+  rec->wall_s = climate_wall_now() - w0;
+  rec->cpu_s = climate_cpu_now() - cpu0;
+  rec->t_reached = t;
+  rec->stats.steps = steps;
+  gsl_odeiv2_driver_free(drv);
+  free(g.f0);
+  free(g.f1);
+  free(g.yt);
+  free(y);
+  free(scale);
+  free(ga);
+  free(gb);
+  free(dir);
+  saren_climate_destroy(c);
+  return rc;
+}
+
+static void line(const char *method, double rtol, const year_record *r, const year_record *ref, double span,
+                 const char *note) {
+  double e1, e5, els;
+  int mm;
+  climate_compare(r, ref, &e1, &e5, &els, &mm);
+  double frac = (r->t_reached - (ref->t_reached - span)) / span;
+  printf("%-14s %8.0e %9.3f %9.3f %9ld %10.3g %10.3g %9.3g %5d  %s", method, rtol, r->wall_s, r->cpu_s, r->stats.steps,
+         100 * e1, 100 * e5, els, mm, note ? note : "");
+  if (frac < 0.999) printf(" (capped: reached %.1f %% of the span; errors count the unreached part as 0; extrapolated cpu s per site year %.3g)", 100 * frac, r->cpu_s / frac * (SAREN_MARS_YEAR_S / span));
+  printf("\n");
+  fflush(stdout);
+}
+
 int climate_sweep(const cli_args *a, climate_opts *o) {
-  (void)o;
-  return cli_error(a, "sweep not implemented yet");
+  saren_error err = {0};
+  gsl_set_error_handler_off();
+  const double sol = SAREN_MARS_SOL_S, span = o->bench_sols * sol, dt = o->output_interval;
+  /* start state: a sol-mean year, then 10 diurnal sols */
+  saren_climate_def d0 = o->def;
+  d0.forcing = SAREN_FORCING_SOL_MEAN;
+  saren_climate *c = saren_climate_create(&o->site, &d0, &err);
+  if (!c || saren_climate_advance(c, SAREN_MARS_YEAR_S, &err) != SAREN_OK) {
+    saren_climate_destroy(c);
+    return cli_error(a, err.msg);
+  }
+  int n = saren_climate_layers(c) * saren_climate_nv(c), N = saren_climate_layers(c);
+  double *y = malloc(sizeof(double) * (size_t)n);
+  signed char *ph = malloc((size_t)N);
+  memcpy(y, saren_climate_state(c), sizeof(double) * (size_t)n);
+  saren_climate_profiles(c, NULL, NULL, NULL, ph);
+  saren_climate_destroy(c);
+  saren_climate_def dd = o->def;
+  dd.forcing = SAREN_FORCING_DIURNAL;
+  dd.t_start = SAREN_MARS_YEAR_S;
+  c = saren_climate_create(&o->site, &dd, &err);
+  if (!c || saren_climate_set_state(c, y, ph, &err) || saren_climate_advance(c, SAREN_MARS_YEAR_S + 10 * sol, &err)) {
+    saren_climate_destroy(c);
+    free(y);
+    free(ph);
+    return cli_error(a, err.msg);
+  }
+  memcpy(y, saren_climate_state(c), sizeof(double) * (size_t)n);
+  saren_climate_profiles(c, NULL, NULL, NULL, ph);
+  double t0 = saren_climate_time(c), ls0 = saren_climate_ls(c);
+  saren_climate_destroy(c);
+
+  printf("sweep: site %s (%s), %d layers, %d sols from Ls %.1f, samples every %.0f s, reference CVODE band rtol %g\n",
+         o->site.name, a->config, o->def.layers, o->bench_sols, ls0, dt, o->bench_ref_rtol);
+  year_record ref;
+  saren_climate_def dr = dd;
+  dr.rtol = o->bench_ref_rtol;
+  dr.atol = o->bench_ref_rtol / 10;
+  dr.t_start = t0;
+  if (climate_run_span(&o->site, &dr, t0, y, ph, dt, span, &ref, &err)) {
+    free(y);
+    free(ph);
+    return cli_error(a, err.msg);
+  }
+  double vmax1 = 0, vmax5 = 0;
+  for (int i = 0; i < ref.n; i++) {
+    if (ref.v1[i] > vmax1) vmax1 = ref.v1[i];
+    if (ref.v5[i] > vmax5) vmax5 = ref.v5[i];
+  }
+  printf("reference: %.2f s wall, %.2f s cpu, %ld steps, %d + %d drying events at 1/5 cm, max V %.3g / %.3g m^3 at 1/5 cm, %ld phase switches\n",
+         ref.wall_s, ref.cpu_s, ref.stats.steps, ref.ne1, ref.ne5, vmax1, vmax5, ref.stats.phase_switches);
+  printf("%-14s %8s %9s %9s %9s %10s %10s %9s %5s\n", "method", "rtol", "wall_s", "cpu_s", "steps", "errV1cm_%",
+         "errV5cm_%", "errLs_deg", "unmat");
+  static const double rt[] = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+  for (int k = 0; k < 6; k++) {
+    year_record r;
+    saren_climate_def dk = dd;
+    dk.rtol = rt[k];
+    dk.atol = rt[k] / 10;
+    if (climate_run_span(&o->site, &dk, t0, y, ph, dt, span, &r, &err)) { printf("cvode-band %g: %s\n", rt[k], err.msg); continue; }
+    line("cvode-band", rt[k], &r, &ref, span, NULL);
+    year_record_free(&r);
+  }
+  static const double rd[] = {1e-4, 1e-6};
+  for (int k = 0; k < 2; k++) {
+    year_record r;
+    saren_climate_def dk = dd;
+    dk.rtol = rd[k];
+    dk.atol = rd[k] / 10;
+    dk.solver = SAREN_SOLVER_DENSE;
+    if (climate_run_span(&o->site, &dk, t0, y, ph, dt, span, &r, &err)) { printf("cvode-dense %g: %s\n", rd[k], err.msg); continue; }
+    line("cvode-dense", rd[k], &r, &ref, span, NULL);
+    year_record_free(&r);
+  }
+  {
+    year_record r;
+    saren_climate_def dk = dd;
+    dk.forcing = SAREN_FORCING_SOL_MEAN;
+    if (climate_run_span(&o->site, &dk, t0, y, ph, dt, span, &r, &err)) printf("sol-mean: %s\n", err.msg);
+    else { line("sol-mean", dk.rtol, &r, &ref, span, "(sol-averaged insolation)"); year_record_free(&r); }
+  }
+  {
+    year_record r;
+    saren_climate_def dk = dd;
+    for (int k = 0; k < 2; k++) {
+      dk.rtol = rd[k];
+      dk.atol = rd[k] / 10;
+      int rc = gsl_run(&o->site, &dk, t0, y, ph, dt, span, gsl_odeiv2_step_msbdf, o->bench_cap_s, &r, &err);
+      if (rc == 1) printf("gsl-msbdf %g: %s\n", rd[k], err.msg);
+      else line("gsl-msbdf", rd[k], &r, &ref, span, "(dense DQ Jacobian)");
+      year_record_free(&r);
+    }
+    dk.rtol = 1e-4;
+    dk.atol = 1e-5;
+    int rc = gsl_run(&o->site, &dk, t0, y, ph, dt, span, gsl_odeiv2_step_rkf45, o->bench_cap_s, &r, &err);
+    if (rc == 1) printf("gsl-rkf45: %s\n", err.msg);
+    else line("gsl-rkf45", dk.rtol, &r, &ref, span, "(explicit)");
+    year_record_free(&r);
+  }
+  year_record_free(&ref);
+  free(y);
+  free(ph);
+  return 0;
 }

@@ -61,7 +61,8 @@ static void print_windows(const summary *s, int k) {
       int i0 = i;
       while (i < s->nsol && s->cls[k][i] == cls) i++;
       days += i - i0;
-      if (nwin < 6) printf(" Ls %.0f-%.0f", s->ls_sol[i0], i < s->nsol ? s->ls_sol[i] : s->ls_sol[s->nsol - 1]);
+      if (i0 == 0 && i == s->nsol) printf(" all year");
+      else if (nwin < 6) printf(" Ls %.0f-%.0f", fmod(s->ls_sol[i0] + 0.5, 360.0) - 0.5, fmod((i < s->nsol ? s->ls_sol[i] : s->ls_sol[s->nsol - 1]) + 0.5, 360.0) - 0.5);
       else if (nwin == 6) printf(" ...");
       nwin++;
     }
@@ -349,7 +350,7 @@ int bench_climate(const cli_args *a) {
   int n = 0, rc = 0;
   year_record ref;
   memset(&ref, 0, sizeof ref);
-  double *walls = calloc((size_t)o.bench_runs, sizeof(double));
+  double *walls = calloc((size_t)o.bench_runs, sizeof(double)), *cpus = calloc((size_t)o.bench_runs, sizeof(double));
   if (climate_spun_state(&o.site, &o.def, &y, &ph, &n, &err)) { rc = cli_error(a, err.msg); goto out; }
   const double t0 = SAREN_MARS_YEAR_S, dt = o.output_interval;
   year_record rec;
@@ -358,17 +359,23 @@ int bench_climate(const cli_args *a) {
     year_record_free(&rec);
     if (climate_run_year(&o.site, &o.def, t0, y, ph, dt, &rec, &err)) { rc = cli_error(a, err.msg); goto out; }
     walls[k] = rec.wall_s;
-    printf("run %d: %.3f s, %ld steps, %ld RHS, %ld Jacobian-RHS, %ld Jacobians, %ld error-test fails, %ld nonlinear fails, %ld phase switches\n",
-           k + 1, rec.wall_s, rec.stats.steps, rec.stats.rhs_evals, rec.stats.rhs_evals_jac, rec.stats.jac_evals,
+    cpus[k] = rec.cpu_s;
+    printf("run %d: %.3f s wall, %.3f s cpu, %ld steps, %ld RHS, %ld Jacobian-RHS, %ld Jacobians, %ld error-test fails, %ld nonlinear fails, %ld phase switches\n",
+           k + 1, rec.wall_s, rec.cpu_s, rec.stats.steps, rec.stats.rhs_evals, rec.stats.rhs_evals_jac, rec.stats.jac_evals,
            rec.stats.err_test_fails, rec.stats.nonlin_fails, rec.stats.phase_switches);
     fflush(stdout);
   }
   qsort(walls, (size_t)o.bench_runs, sizeof(double), cmp_double);
-  double med = walls[o.bench_runs / 2];
-  if (o.bench_runs % 2 == 0) med = 0.5 * (walls[o.bench_runs / 2 - 1] + walls[o.bench_runs / 2]);
-  printf("site %s, %s forcing, %d layers, %s solver, rtol %g, atol %g: median of %d = %.3f s\n", o.site.name,
+  qsort(cpus, (size_t)o.bench_runs, sizeof(double), cmp_double);
+  double med = walls[o.bench_runs / 2], medc = cpus[o.bench_runs / 2];
+  if (o.bench_runs % 2 == 0) {
+    med = 0.5 * (walls[o.bench_runs / 2 - 1] + walls[o.bench_runs / 2]);
+    medc = 0.5 * (cpus[o.bench_runs / 2 - 1] + cpus[o.bench_runs / 2]);
+  }
+  printf("site %s, %s forcing, %d layers, %s solver, rtol %g, atol %g: median of %d = %.3f s wall, %.3f s cpu "
+         "(wall > cpu means the core was shared)\n", o.site.name,
          o.def.forcing ? "sol-mean" : "diurnal", o.def.layers, o.def.solver ? "dense" : "band", o.def.rtol, o.def.atol,
-         o.bench_runs, med);
+         o.bench_runs, med, medc);
   if (o.bench_check) {
     saren_climate_def dr = o.def;
     dr.rtol = o.bench_ref_rtol;
@@ -386,6 +393,7 @@ int bench_climate(const cli_args *a) {
 out:
   year_record_free(&ref);
   free(walls);
+  free(cpus);
   free(y);
   free(ph);
   saren_site_free(&o.site);

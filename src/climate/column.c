@@ -132,10 +132,11 @@ static double exchange(const saren_climate *c, int ph, double T, double rho, dou
    * d = 0 (reached below the eutectic, where humid air cannot deliquesce the
    * crystal) is rounded over |d| < ABSENT_ROUNDING rho_eq, so that the
    * Jacobian stays bounded and the residual water always relaxes. */
-  if (w <= 0) return 0.0;
   double d = rho - req, delta = ABSENT_ROUNDING * req;
   double dmin = 0.5 * (d - sqrt(d * d + delta * delta));
-  return k * dmin * w / (w + c->w_eps);
+  /* w/(|w| + w_eps): odd in w, so that w = 0 attracts from both sides (BDF of order > 1
+   * may overshoot a decaying residue slightly below zero; see cvode.c on constraints) */
+  return k * dmin * w / (fabs(w) + c->w_eps);
 }
 
 double col_rho_eq(const saren_climate *c, int j, const double *y) {

@@ -33,8 +33,8 @@ saren_climate_def saren_default_climate_def(void) {
   d.layers = 32;
   d.dz_top = 1e-3;
   d.depth = 1.0;
-  d.rtol = 1e-5;   /* docs/climate-numerics.md: < 1% in V at 1 cm, < 0.1° in drying Ls */
-  d.atol = 1e-6;
+  d.rtol = 1e-6;   /* docs/climate-numerics.md: the loosest with < 1 % error in V at 1 cm (0.3 %) */
+  d.atol = 1e-7;   /* rtol/10, as in the sweep */
   d.max_step = SAREN_MARS_SOL_S / 24.0;
   d.max_steps = 500000;
   d.forcing = SAREN_FORCING_DIURNAL;
@@ -99,6 +99,8 @@ static saren_status cv_fail(saren_climate *c, saren_error *err, const char *call
     if (f_ < 0) return cv_fail(c, err, #call, f_, 1);                \
   } while (0)
 
+static int set_constraint_mask(saren_climate *c);
+
 /* ---------------- callbacks ---------------- */
 
 static int f_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
@@ -151,13 +153,14 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
       k[i] = (m == IW) ? 1.0 : 0.0;
     }
   }
+  int any_cons = set_constraint_mask(c);
   c->cv = CVodeCreate(CV_BDF, c->sunctx);
   if (!c->cv) return saren_fail(err, SAREN_ESOLVER, "climate: CVodeCreate(CV_BDF) failed");
   CV_CHECK(CVodeSetErrHandlerFn(c->cv, cv_errhandler, c));
   CV_CHECK(CVodeInit(c->cv, f_rhs, c->t, c->yv));
   CV_CHECK(CVodeSetUserData(c->cv, c));
   CV_CHECK(CVodeSVtolerances(c->cv, c->def.rtol, c->atolv));
-  CV_CHECK(CVodeSetConstraints(c->cv, c->cons));
+  CV_CHECK(CVodeSetConstraints(c->cv, any_cons ? c->cons : NULL));
   CV_CHECK(CVodeSetMaxNumSteps(c->cv, c->def.max_steps));
   CV_CHECK(CVodeSetMaxErrTestFails(c->cv, 20));
   CV_CHECK(CVodeSetMaxConvFails(c->cv, 50));
@@ -292,13 +295,34 @@ void saren_climate_destroy(saren_climate *c) {
 
 /* ---------------- integration ---------------- */
 
+/* w >= 0 is imposed (CVodeSetConstraints) on the layers whose bridges are LIQUID or
+ * FROZEN. In ABSENT layers the residue decays to zero under a law that is odd in w
+ * (column.c), so that w = 0 is attracting from both sides; constraining it there made
+ * every higher-order BDF step that overshoots the decaying residue by rounding a
+ * constraint failure (x10 step cuts, ~2000 steps per drying morning). Outputs are
+ * clamped at 0. */
+static int set_constraint_mask(saren_climate *c) {
+  double *k = N_VGetArrayPointer(c->cons);
+  int any = 0;
+  for (int j = 0; j < c->N; j++) {
+    k[c->nv * j + IW] = c->phase[j] == SAREN_PHASE_ABSENT ? 0.0 : 1.0;
+    any |= c->phase[j] != SAREN_PHASE_ABSENT;
+  }
+  return any; /* CVODE refuses an all-zero mask: pass NULL then */
+}
+
 static saren_status reinit(saren_climate *c, saren_error *err) {
   accumulate(c);
   /* interpolated output may undershoot the constraint w >= 0 by rounding */
   for (int j = 0; j < c->N; j++)
     if (c->y[c->nv * j + IW] < 0) c->y[c->nv * j + IW] = 0;
   memcpy(N_VGetArrayPointer(c->yv), c->y, sizeof(double) * (size_t)c->n);
+  int any = set_constraint_mask(c);
+  if (!c->cons_off) CV_CHECK(CVodeSetConstraints(c->cv, any ? c->cons : NULL));
+  double hlast = 0;
+  if (CVodeGetLastStep(c->cv, &hlast) != CV_SUCCESS || !(hlast > 0)) hlast = 0;
   CV_CHECK(CVodeReInit(c->cv, c->t, c->yv));
+  (void)hlast; /* CVodeSetInitStep(hlast) was tried: no gain (docs/climate-numerics.md) */
   c->acc.reinits++;
   c->need_reinit = 0;
   return SAREN_OK;
@@ -339,9 +363,8 @@ saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, doub
       return s;
     }
     if (c->cons_off) {
-      CV_CHECK(CVodeSetConstraints(c->cv, c->cons));
       c->cons_off = 0;
-      c->need_reinit = 1;
+      c->need_reinit = 1; /* reinit() restores the mask */
     }
     memcpy(c->y, N_VGetArrayPointer(c->yv), sizeof(double) * (size_t)c->n);
     /* the interpolated output may undershoot w >= 0 by rounding (CVODE's constraint holds at its steps) */
