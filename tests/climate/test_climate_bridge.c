@@ -11,6 +11,7 @@
  *     crossing times (the brine lags the ramp by its relaxation time, < 1 s here).
  *  4. Below the eutectic the water content does not change (even when the air
  *     changes); above it the exchange resumes.
+ *  4b. The volume-threshold event of the coupling API fires where V crosses it.
  *  5. Closed column over 30 sols of diurnal temperature cycles (220-250 K) with
  *     efflorescence and re-deliquescence (warm top layers dry, cold ones take the
  *     water): total water conserved within a bound set by the tolerances. (A full
@@ -187,6 +188,26 @@ int main(void) {
   CHECK(w_frz > 0 && fabs(w_end_frozen - w_frz) <= 1e-12 * w_frz, "frozen water content unchanged (%.12g -> %.12g) though the air dried", w_frz, w_end_frozen);
   CHECK(c && fabs(layer_w(c, 0) - w_frz) > 0.05 * w_frz, "exchange resumed after melting (w %.4g -> %.4g)", w_frz, c ? layer_w(c, 0) : 0);
   saren_climate_destroy(c);
+
+  /* ---- 4b. the coupling's event: V at a depth crosses a threshold ---- */
+  {
+    col_params pt = fix_params(COL_HEAT_OFF, COL_VAPOUR_OPEN);
+    fix_forcing ft = fix_default_forcing();
+    ft.t_ref = T;
+    ft.rh_const = 0.7;
+    saren_climate_def dt = thin_def();
+    dt.t_init = T;
+    saren_climate *ct = saren_climate_create_custom(&pt, &dt, fix_force, &ft, &err);
+    double vth = 0.5 * 3 * n_s * 0.7 / 0.3 * SAREN_M_WATER / SAREN_RHO_WATER; /* half the equilibrium volume */
+    CHECK(ct && saren_climate_set_volume_threshold(ct, 0.002, vth, &err) == SAREN_OK, "threshold set (%s)", err.msg);
+    double te = -1;
+    int kind = SAREN_EVENT_NONE;
+    while (ct && kind == SAREN_EVENT_NONE && saren_climate_time(ct) < 1000)
+      if (saren_climate_advance_to_event(ct, 1000, &te, &kind, &err) != SAREN_OK) break;
+    CHECK(kind == SAREN_EVENT_VOLUME_UP, "volume-up event returned (%s at t = %.3f s)", saren_climate_event_name(kind), te);
+    if (ct) CHECK(fabs(saren_climate_volume_at_depth(ct, 0.002) / vth - 1) < 1e-4, "V(2 mm) at the event equals the threshold (%.6g vs %.6g)", saren_climate_volume_at_depth(ct, 0.002), vth);
+    saren_climate_destroy(ct);
+  }
 
   /* ---- 5. closed column over a Mars year: conservation ---- */
   p = fix_params(COL_HEAT_SURFACE_T, COL_VAPOUR_CLOSED);
