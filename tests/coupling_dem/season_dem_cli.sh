@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# CLI smoke test of DEM mode: saren season runs/season_ramp_dem.ini with a tiny
+# strip (100 grains) over the synthetic ramp's drying (Ls 150 -> ~300, events at 20 %
+# changes of V to keep it short) and the
+# tests' synthetic table -> cf-check; the DEM attributes conserve grains
+# (final + left over the lower end = generated + inserted, none lost); a bad
+# dem.* value is refused with one line naming the key.
+# usage: season_dem_cli.sh SAREN MAKE_TABLE CF_CHECK
+set -u
+saren=$1; mk=$2; cf=$3
+d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=$((fail+1)); fi; }
+att() { ncdump -h "$out" | sed -n "s/^[[:space:]]*:$1 = \([-0-9.e+]*\).*/\1/p"; }
+"$mk" "$d/table.nc" || { echo "FAIL make_table"; exit 1; }
+out="$d/season.nc"
+"$saren" season runs/season_ramp_dem.ini calibration.table="$d/table.nc" dem.grains=100 season.sols=300 coupling.v_frac=0.2 \
+  run.output="$out" > "$d/log" 2>&1
+rc=$?
+tail -n 12 "$d/log"
+check "season (DEM mode, ramp) runs" "[ $rc -eq 0 ] && [ -f '$out' ]"
+check "cf-check passes" "'$cf' '$out' > '$d/cf' 2>&1"
+cat "$d/cf"
+check "slope_model = dem" "ncdump -h '$out' | grep -q 'slope_model = \"dem\"'"
+gen=$(att dem_grains_generated); fin=$(att dem_grains_final); left=$(att dem_grains_left_lower_end)
+ins=$(att dem_grains_inserted); lost=$(att dem_grains_lost)
+echo "generated $gen, final $fin, left $left, inserted $ins, lost $lost"
+check "grains conserved (final + left = generated + inserted), none lost" \
+  "[ -n '$gen' ] && [ $((fin + left)) -eq $((gen + ins)) ] && [ '$lost' = 0 ]"
+check "the drying made at least one flow" "grep -q '^flows: [1-9]' '$d/log'"
+"$saren" season runs/season_ramp_dem.ini calibration.table="$d/table.nc" dem.layers=0 run.output="$d/bad.nc" > "$d/log2" 2>&1
+rc2=$?
+check "dem.layers = 0 refused, naming the key, no output" "[ $rc2 -ne 0 ] && grep -q 'dem.layers' '$d/log2' && [ ! -e '$d/bad.nc' ]"
+echo "$fail failed"
+[ $fail -eq 0 ]
