@@ -91,8 +91,8 @@ double saren_pile_angle(const double *x, const double *y, int n, double x_at, do
  * layer has failed at the held inclination theta_c_bed; otherwise (a
  * precursor: local rearrangement, compaction against the downslope wall) the
  * ramp resumes. Elastic creep cannot fire it: the soft spring's deformation
- * under weight and cohesion is F/k ~ 1e-7 m = 4e-4 d at k = 10 N/m, and
- * precursor slips move the layer's mean by < 0.05 d (docs/tilt.md).
+ * under weight and cohesion is F/k ~ 3e-8 m ~ 1e-4 d at k = 10 N/m; precursor
+ * slips moved the layer's mean by up to 0.09 d in the runs of docs/tilt.md.
  * theta_c is the free surface's angle to the horizontal when the failing slip
  * began, theta_c_bed - atan(slope) with the slope of the layer's surface line
  * in the bed frame (highest grain centre per d_max-wide bin along the bed, the
