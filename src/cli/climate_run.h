@@ -26,6 +26,7 @@ typedef struct climate_opts {
   double bench_ref_rtol;
   double bench_cap_s; /* wall-time cap of a GSL rkf45 run */
   int bench_sols;     /* sweep: sols per run */
+  double bench_atol_ratio; /* sweep: atol = ratio x rtol */
 } climate_opts;
 
 /* Fill defaults and keys; returns the number of keys. */

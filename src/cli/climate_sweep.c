@@ -7,7 +7,7 @@
  * the drying events of the layers holding 1 and 5 cm. Errors are against a
  * CVODE band run at bench.ref_rtol: max |V − V_ref| / max V_ref, and the
  * largest |ΔLs| between matched drying events. Runs:
- *   CVODE band, rtol 1e-3 … 1e-8 (atol = rtol/10);
+ *   CVODE band, rtol 1e-3 … 1e-8 (atol = bench.atol_ratio × rtol, 0.1 by default);
  *   CVODE dense at 1e-4 and 1e-6;
  *   sol-mean forcing (CVODE band, default rtol) against the diurnal reference;
  *   GSL odeiv2 msbdf (dense DQ Jacobian) and rkf45, capped at bench.cap seconds.
@@ -233,7 +233,7 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
     year_record r;
     saren_climate_def dk = dd;
     dk.rtol = rt[k];
-    dk.atol = rt[k] / 10;
+    dk.atol = rt[k] * o->bench_atol_ratio;
     if (climate_run_span(&o->site, &dk, t0, y, ph, dt, span, &r, &err)) { printf("cvode-band %g: %s\n", rt[k], err.msg); continue; }
     line("cvode-band", rt[k], &r, &ref, span, NULL);
     year_record_free(&r);
@@ -243,7 +243,7 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
     year_record r;
     saren_climate_def dk = dd;
     dk.rtol = rd[k];
-    dk.atol = rd[k] / 10;
+    dk.atol = rd[k] * o->bench_atol_ratio;
     dk.solver = SAREN_SOLVER_DENSE;
     if (climate_run_span(&o->site, &dk, t0, y, ph, dt, span, &r, &err)) { printf("cvode-dense %g: %s\n", rd[k], err.msg); continue; }
     line("cvode-dense", rd[k], &r, &ref, span, NULL);
@@ -261,7 +261,7 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
     saren_climate_def dk = dd;
     for (int k = 0; k < 2; k++) {
       dk.rtol = rd[k];
-      dk.atol = rd[k] / 10;
+      dk.atol = rd[k] * o->bench_atol_ratio;
       int rc = gsl_run(&o->site, &dk, t0, y, ph, dt, span, gsl_odeiv2_step_msbdf, o->bench_cap_s, &r, &err);
       if (rc == 1) printf("gsl-msbdf %g: %s\n", rd[k], err.msg);
       else line("gsl-msbdf", rd[k], &r, &ref, span, "(dense DQ Jacobian)");

@@ -193,6 +193,7 @@ int cmd_climate(const cli_args *a) {
     fprintf(stderr, "saren climate: warning: spin-up not converged after %d years (bottom T changed %.3g K in the last)\n", spin, dtb);
 
   /* output years */
+  if (cli_ensure_parent_dir(o.output, err.msg, sizeof err.msg)) { rc = cli_error(a, err.msg); goto done; }
   config_text = saren_config_dump(keys, nk);
   nc = saren_nc_create(o.output, "Saren climate: subsurface temperature, humidity and bridge water of an RSL site",
                        a->argc, a->argv, config_text, &err);
@@ -384,6 +385,14 @@ int bench_climate(const cli_args *a) {
     double e1, e5, els;
     int mm;
     climate_compare(&rec, &ref, &e1, &e5, &els, &mm);
+    double m1 = 0, m5 = 0, a1 = 0;
+    for (int i = 0; i < ref.n; i++) {
+      if (ref.v1[i] > m1) m1 = ref.v1[i];
+      if (ref.v5[i] > m5) m5 = ref.v5[i];
+      if (fabs(rec.v1[i] - ref.v1[i]) > a1) a1 = fabs(rec.v1[i] - ref.v1[i]);
+    }
+    printf("reference: max V %.3g m^3 at 1 cm, %.3g m^3 at 5 cm; max |V - V_ref| at 1 cm %.3g m^3%s\n", m1, m5, a1,
+           m1 < 1e-22 ? " (no bridges at this site: relative errors below are meaningless)" : "");
     printf("error against rtol %g (%.1f s): V at 1 cm %.3g %%, at 5 cm %.3g %% (of the annual maximum); drying-event Ls %.3g deg "
            "(%d + %d events in the reference, %d unmatched)\n",
            dr.rtol, ref.wall_s, 100 * e1, 100 * e5, els, ref.ne1, ref.ne5, mm);

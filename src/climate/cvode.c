@@ -33,8 +33,8 @@ saren_climate_def saren_default_climate_def(void) {
   d.layers = 32;
   d.dz_top = 1e-3;
   d.depth = 1.0;
-  d.rtol = 1e-6;   /* docs/climate-numerics.md: the loosest with < 1 % error in V at 1 cm (0.3 %) */
-  d.atol = 1e-7;   /* rtol/10, as in the sweep */
+  d.rtol = 1e-7;   /* docs/climate-numerics.md: with atol 1e-6 the cheapest run with < 1 % error in V at 1 cm (0.11 %) */
+  d.atol = 1e-6;   /* 10 rtol (sweep bench.atol_ratio=10) */
   d.max_step = SAREN_MARS_SOL_S / 24.0;
   d.max_steps = 500000;
   d.forcing = SAREN_FORCING_DIURNAL;
@@ -295,20 +295,13 @@ void saren_climate_destroy(saren_climate *c) {
 
 /* ---------------- integration ---------------- */
 
-/* w >= 0 is imposed (CVodeSetConstraints) on the layers whose bridges are LIQUID or
- * FROZEN. In ABSENT layers the residue decays to zero under a law that is odd in w
- * (column.c), so that w = 0 is attracting from both sides; constraining it there made
- * every higher-order BDF step that overshoots the decaying residue by rounding a
- * constraint failure (x10 step cuts, ~2000 steps per drying morning). Outputs are
- * clamped at 0. */
+/* w >= 0 is imposed (CVodeSetConstraints) on every layer's w. (Leaving it off in
+ * ABSENT layers, where the residue law keeps w = 0 attracting by itself, was tried:
+ * 2.3x more steps at Palikir; docs/climate-numerics.md.) Outputs are clamped at 0. */
 static int set_constraint_mask(saren_climate *c) {
   double *k = N_VGetArrayPointer(c->cons);
-  int any = 0;
-  for (int j = 0; j < c->N; j++) {
-    k[c->nv * j + IW] = c->phase[j] == SAREN_PHASE_ABSENT ? 0.0 : 1.0;
-    any |= c->phase[j] != SAREN_PHASE_ABSENT;
-  }
-  return any; /* CVODE refuses an all-zero mask: pass NULL then */
+  for (int j = 0; j < c->N; j++) k[c->nv * j + IW] = 1.0;
+  return 1;
 }
 
 static saren_status reinit(saren_climate *c, saren_error *err) {
