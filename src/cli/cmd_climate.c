@@ -93,7 +93,7 @@ static saren_status define_output(saren_nc *nc, const climate_opts *o, const sar
   TRY(saren_nc_att_text(nc, "temperature", "coordinates", "ls sol"));
   TRY(saren_nc_def_var(nc, "surface_temperature", 'd', 1, t1, "K", "skin temperature of the slope (surface energy balance)", "surface_temperature"));
   TRY(saren_nc_def_var(nc, "rh", 'd', 2, td, "1", "relative humidity of the pore gas with respect to ice", NULL));
-  TRY(saren_nc_att_text(nc, "rh", "comment", "fraction (0..1, may exceed 1 when supersaturated), with respect to ice (Murphy & Koop 2005 eq. 2); bridge thresholds DRH/ERH act on RH with respect to liquid water"));
+  TRY(saren_nc_att_text(nc, "rh", "comment", "fraction (0..1, may exceed 1 when supersaturated), with respect to ice (Murphy & Koop 2005 eq. 2); bridge thresholds DRH/ERH act on RH with respect to liquid water; the model has no pore ice, so values above 1 mark where ice would deposit (docs/climate.md)"));
   TRY(saren_nc_att_text(nc, "rh", "coordinates", "ls sol"));
   TRY(saren_nc_def_var(nc, "bridge_volume", 'd', 2, td, "m3", "water volume of one liquid bridge between two grains", NULL));
   TRY(saren_nc_att_text(nc, "bridge_volume", "coordinates", "ls sol"));
