@@ -92,7 +92,7 @@ double saren_pile_angle(const double *x, const double *y, int n, double x_at, do
  * precursor: local rearrangement, compaction against the downslope wall) the
  * ramp resumes. Elastic creep cannot fire it: the soft spring's deformation
  * under weight and cohesion is F/k ~ 3e-8 m ~ 1e-4 d at k = 10 N/m; precursor
- * slips moved the layer's mean by up to 0.09 d in the runs of docs/tilt.md.
+ * slips moved the layer's mean by up to 0.105 d in the runs of docs/tilt.md.
  * theta_c is the free surface's angle to the horizontal when the failing slip
  * began, theta_c_bed - atan(slope) with the slope of the layer's surface line
  * in the bed frame (highest grain centre per d_max-wide bin along the bed, the
