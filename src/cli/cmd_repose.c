@@ -250,16 +250,17 @@ static int cmp_double(const void *a, const void *b) {
  * times; the median is reported. Particle-steps count integrated (awake)
  * grain-steps only, so sleeping does not inflate the number; the effective
  * rate (all grains x steps / wall time) is printed beside it. */
-int bench_repose(const cli_args *a) {
+int bench_repose(const cli_args *args) {
+  cli_args b = *args;
+  b.cmd = "bench repose";
+  const cli_args *a = &b;
   dem_opts o;
   saren_key keys[DEM_MAX_KEYS + 2];
   int nk = dem_keys(&o, keys, "runs/out/bench.nc");
   int repeats = 3;
   keys[nk++] = (saren_key){"bench.repeats", SAREN_KEY_INT, &repeats, 1, 1000, NULL, "", "repetitions (median reported)", 0};
   if (a->help) {
-    cli_args b = *a;
-    b.cmd = "bench repose";
-    cli_help(&b, SYNOPSIS, "Throughput of the 800-grain repose scene (seed run.seed) on one core.\n"
+    cli_help(a, SYNOPSIS, "Throughput of the 800-grain repose scene (seed run.seed) on one core.\n"
                            "Last line: particle_steps_per_s=<median>.", keys, nk);
     return 0;
   }
