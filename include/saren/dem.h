@@ -107,6 +107,14 @@ saren_status saren_world_prepare(saren_world *w, saren_error *err);
 /* Advance nsteps steps. Fails (SAREN_ESTATE) on a non-finite state. */
 saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err);
 
+/* Step in chunks of check_steps until the largest grain speed has stayed
+ * below v_rest [m/s] for hold [s] (*at_rest = 1) or t_max [s] of simulated
+ * time has passed (*at_rest = 0); *elapsed = simulated time used. progress
+ * (may be NULL) is called every 50 chunks with (user, phase, elapsed). */
+saren_status saren_world_run_to_rest(saren_world *w, double v_rest, double hold, double t_max, long check_steps,
+                                     void (*progress)(void *user, int phase, double elapsed), void *user,
+                                     int phase, int *at_rest, double *elapsed, saren_error *err);
+
 saren_grains saren_world_grains(const saren_world *w);
 saren_world_stats saren_world_get_stats(const saren_world *w);
 void saren_world_reset_max_overlap(saren_world *w);

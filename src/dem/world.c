@@ -343,6 +343,26 @@ saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err) {
   return SAREN_OK;
 }
 
+saren_status saren_world_run_to_rest(saren_world *w, double v_rest, double hold, double t_max, long check_steps,
+                                     void (*progress)(void *user, int phase, double elapsed), void *user,
+                                     int phase, int *at_rest, double *elapsed, saren_error *err) {
+  const double t0 = w->time;
+  double still = 0.0;
+  long chunks = 0;
+  *at_rest = 0;
+  for (;;) {
+    saren_status st = saren_world_step(w, check_steps, err);
+    if (st) return st;
+    if (w->stats.max_speed < v_rest) still += (double)check_steps * w->dt;
+    else still = 0.0;
+    if (still >= hold) { *at_rest = 1; break; }
+    if (w->time - t0 >= t_max) break;
+    if (progress && (++chunks % 50) == 0) progress(user, phase, w->time - t0);
+  }
+  *elapsed = w->time - t0;
+  return SAREN_OK;
+}
+
 saren_grains saren_world_grains(const saren_world *w) {
   saren_grains g = {w->n, w->x, w->y, w->vx, w->vy, w->w, w->r, w->m, w->fixed, w->id};
   return g;

@@ -50,27 +50,13 @@ static double wall_seconds(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Step until at rest or t_max; returns 1 if at rest. */
+/* Step until at rest (design §1 criterion, scaled by g and d) or t_max. */
 static saren_status run_to_rest(saren_world *w, const saren_repose_def *d, int phase, double t_max, double g,
                                 int *at_rest, double *elapsed, saren_error *err) {
   const double v_rest = d->rest_speed * sqrt(g * d->mean_diameter);
   const double hold = d->rest_time * sqrt(d->mean_diameter / g);
-  const double t0 = saren_world_get_stats(w).time;
-  double still = 0.0;
-  *at_rest = 0;
-  long chunks = 0;
-  for (;;) {
-    saren_status st = saren_world_step(w, REPOSE_CHECK_STEPS, err);
-    if (st) return st;
-    saren_world_stats s = saren_world_get_stats(w);
-    if (s.max_speed < v_rest) still += REPOSE_CHECK_STEPS * s.dt;
-    else still = 0.0;
-    if (still >= hold) { *at_rest = 1; break; }
-    if (s.time - t0 >= t_max) break;
-    if (d->progress && (++chunks % 50) == 0) d->progress(d->progress_user, phase, s.time - t0);
-  }
-  *elapsed = saren_world_get_stats(w).time - t0;
-  return SAREN_OK;
+  return saren_world_run_to_rest(w, v_rest, hold, t_max, REPOSE_CHECK_STEPS, d->progress, d->progress_user, phase,
+                                 at_rest, elapsed, err);
 }
 
 saren_status saren_repose_run(const saren_repose_def *d, saren_repose_result *res, saren_error *err) {

@@ -62,22 +62,8 @@ static void set_tilt(saren_world *w, double g, double theta_deg) {
 /* Step until the largest speed stays below v_rest for `hold` seconds, or t_max. */
 static saren_status run_to_rest(saren_world *w, const saren_tilt_def *d, int phase, double t_max, double v_rest,
                                 double hold, int *at_rest, double *elapsed, saren_error *err) {
-  const double t0 = saren_world_get_stats(w).time;
-  double still = 0.0;
-  long chunks = 0;
-  *at_rest = 0;
-  for (;;) {
-    saren_status st = saren_world_step(w, TILT_CHECK_STEPS, err);
-    if (st) return st;
-    saren_world_stats s = saren_world_get_stats(w);
-    if (s.max_speed < v_rest) still += TILT_CHECK_STEPS * s.dt;
-    else still = 0.0;
-    if (still >= hold) { *at_rest = 1; break; }
-    if (s.time - t0 >= t_max) break;
-    if (d->progress && (++chunks % 50) == 0) d->progress(d->progress_user, phase, s.time - t0);
-  }
-  *elapsed = saren_world_get_stats(w).time - t0;
-  return SAREN_OK;
+  return saren_world_run_to_rest(w, v_rest, hold, t_max, TILT_CHECK_STEPS, d->progress, d->progress_user, phase,
+                                 at_rest, elapsed, err);
 }
 
 /* Mean downslope (x) displacement of the mobile grains from x_start (by id). */
