@@ -189,8 +189,10 @@ int cmd_climate(const cli_args *a) {
   }
   if (spin > o.spinup_max) spin = o.spinup_max;
   cli_progress_end();
-  if (!converged)
+  if (!converged && isfinite(dtb))
     fprintf(stderr, "saren climate: warning: spin-up not converged after %d years (bottom T changed %.3g K in the last)\n", spin, dtb);
+  else if (!converged)
+    fprintf(stderr, "saren climate: warning: run.spinup_max = 1: one spin-up year, convergence not tested\n");
 
   /* output years */
   if (cli_ensure_parent_dir(o.output, err.msg, sizeof err.msg)) { rc = cli_error(a, err.msg); goto done; }
