@@ -9,20 +9,22 @@
  *  - at V = 1e-17 the layer holds at 45°: at that V the calibration's tilt
  *    layer did not fail up to 90° and the repose pile stood (runs/out/
  *    calibrate.nc.journal, k = 10 N/m, same grains), i.e. θc(1e-17) > 45°;
- *  - dry grains cannot hold 45°: dry θr = 27.9 ± 2.8° (repose, 5 seeds,
- *    k = 10 N/m, dt = t_c/50, 250 ± 50 µm, docs/data/points_sleep.csv ref_dry),
- *    and θc exceeds θr by a few degrees (seed paper), so θc(0) < 45°;
+ *  - dry grains cannot hold 45°: the calibration (saren calibrate
+ *    runs/calibrate.ini, 5 seeds, k = 10 N/m, dt = t_c/50, 250 ± 50 µm,
+ *    runs/out/calibrate.nc of 2026-12-13) gives θc(0) = 33.5 ± 1.4°;
  *  - the deposit's steepest free surface after the last (dry) relaxation must
- *    lie within the dry θr spread, taken as mean ± 3 sd = [19.5°, 36.2°]
- *    (3 sd: the strip is one seed, and its 16-d fit window adds ~1° of noise). */
+ *    lie within the calibrated θr spread at V = 0: θr(0) = 28.3 ± 3.7° (same
+ *    table), taken as mean ± 2 sd = [21.0°, 35.6°] (the strip is one seed; its
+ *    16-d fit window adds about a degree). The repose scene alone gives
+ *    27.9 ± 2.8° (docs/data/points_sleep.csv ref_dry), inside that band. */
 #include <math.h>
 #include <stdio.h>
 
 #include "check.h"
 #include "saren/slope_dem.h"
 
-#define THETA_R_DRY 27.86   /* deg, mean of docs/data/points_sleep.csv ref_dry (5 seeds) */
-#define THETA_R_DRY_SD 2.78 /* deg, their standard deviation */
+#define THETA_R_DRY 28.27   /* deg, theta_r(V = 0) of runs/out/calibrate.nc (runs/calibrate.ini, 5 seeds) */
+#define THETA_R_DRY_SD 3.65 /* deg, its theta_r_sd */
 #define INCLINE_DEG 45.0
 
 int main(void) {
@@ -71,8 +73,8 @@ int main(void) {
           first >= 0 ? V[first] : NAN);
     CHECK(first >= 0 && V[first] < d.v_wet, "onset below V_wet");
     double fin = saren_slope_dem_steepest(s, NULL);
-    double lo = THETA_R_DRY - 3 * THETA_R_DRY_SD, hi = THETA_R_DRY + 3 * THETA_R_DRY_SD;
-    CHECK(fin >= lo && fin <= hi, "flow stopped at %.1f deg, within the dry theta_r spread [%.1f, %.1f] (from %.1f)", fin, lo, hi,
+    double lo = THETA_R_DRY - 2 * THETA_R_DRY_SD, hi = THETA_R_DRY + 2 * THETA_R_DRY_SD;
+    CHECK(fin >= lo && fin <= hi, "flow stopped at %.1f deg, within the calibrated theta_r(0) spread [%.1f, %.1f] (from %.1f)", fin, lo, hi,
           steep_before);
     CHECK(saren_slope_dem_rsl_length(s, nv, 0) > 0, "the flow left tracks (RSL length %.3g m)", saren_slope_dem_rsl_length(s, nv, 0));
     st = saren_slope_dem_get_stats(s);
