@@ -11,7 +11,7 @@
  *    calibrate.nc.journal, k = 10 N/m, same grains), i.e. θc(1e-17) > 45°;
  *  - dry grains cannot hold 45°: the calibration (saren calibrate
  *    runs/calibrate.ini, 5 seeds, k = 10 N/m, dt = t_c/50, 250 ± 50 µm,
- *    runs/out/calibrate.nc of 2026-12-13) gives θc(0) = 33.5 ± 1.4°;
+ *    runs/calibration/mars_250um_mur0.075.nc) gives θc(0) = 33.5 ± 1.4°;
  *  - the deposit's steepest free surface after the last (dry) relaxation must
  *    lie within the calibrated θr spread at V = 0: θr(0) = 28.3 ± 3.7° (same
  *    table), taken as mean ± 2 sd = [21.0°, 35.6°] (the strip is one seed; its
@@ -23,7 +23,10 @@
 #include "check.h"
 #include "saren/slope_dem.h"
 
-#define THETA_R_DRY 28.27   /* deg, theta_r(V = 0) of runs/out/calibrate.nc (runs/calibrate.ini, 5 seeds) */
+/* the shipped calibration (saren calibrate runs/calibrate.ini); its values at V = 0 are
+ * the fallback if the file cannot be read */
+#define CALIB_TABLE "runs/calibration/mars_250um_mur0.075.nc"
+#define THETA_R_DRY 28.27   /* deg, theta_r(V = 0) of that table (5 seeds) */
 #define THETA_R_DRY_SD 3.65 /* deg, its theta_r_sd */
 #define INCLINE_DEG 45.0
 
@@ -73,7 +76,18 @@ int main(void) {
           first >= 0 ? V[first] : NAN);
     CHECK(first >= 0 && V[first] < d.v_wet, "onset below V_wet");
     double fin = saren_slope_dem_steepest(s, NULL);
-    double lo = THETA_R_DRY - 2 * THETA_R_DRY_SD, hi = THETA_R_DRY + 2 * THETA_R_DRY_SD;
+    double tr0 = THETA_R_DRY, sd0 = THETA_R_DRY_SD;
+    saren_calib cal;
+    saren_error cerr = {0};
+    if (saren_calib_read(&cal, CALIB_TABLE, &cerr) == SAREN_OK) {
+      tr0 = saren_calib_theta_r(&cal, 0.0);
+      if (cal.theta_r_sd && !isnan(cal.theta_r_sd[0]) && cal.v[0] == 0.0) sd0 = cal.theta_r_sd[0];
+      printf("calibration %s: theta_r(0) = %.2f +- %.2f deg\n", CALIB_TABLE, tr0, sd0);
+      saren_calib_free(&cal);
+    } else {
+      printf("(%s; using its recorded theta_r(0) = %.2f +- %.2f deg)\n", cerr.msg, tr0, sd0);
+    }
+    double lo = tr0 - 2 * sd0, hi = tr0 + 2 * sd0;
     CHECK(fin >= lo && fin <= hi, "flow stopped at %.1f deg, within the calibrated theta_r(0) spread [%.1f, %.1f] (from %.1f)", fin, lo, hi,
           steep_before);
     CHECK(saren_slope_dem_rsl_length(s, nv, 0) > 0, "the flow left tracks (RSL length %.3g m)", saren_slope_dem_rsl_length(s, nv, 0));
