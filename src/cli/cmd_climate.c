@@ -62,7 +62,13 @@ static void print_windows(const summary *s, int k) {
       while (i < s->nsol && s->cls[k][i] == cls) i++;
       days += i - i0;
       if (i0 == 0 && i == s->nsol) printf(" all year");
-      else if (nwin < 6) printf(" Ls %.0f-%.0f", fmod(s->ls_sol[i0] + 0.5, 360.0) - 0.5, fmod((i < s->nsol ? s->ls_sol[i] : s->ls_sol[s->nsol - 1]) + 0.5, 360.0) - 0.5);
+      else if (nwin < 6) {
+        /* Ls in [0, 360): a start just below 360 reads 0, an end just above 0 reads 360 */
+        double a0 = fmod(s->ls_sol[i0], 360.0), a1 = fmod(i < s->nsol ? s->ls_sol[i] : s->ls_sol[s->nsol - 1] + 360.0 / SAREN_MARS_YEAR_SOLS, 360.0);
+        if (a0 > 359.5) a0 = 0;
+        if (a1 < 0.5) a1 = 360;
+        printf(" Ls %.0f-%.0f", a0, a1);
+      }
       else if (nwin == 6) printf(" ...");
       nwin++;
     }
