@@ -16,7 +16,10 @@
  *    lie within the calibrated θr spread at V = 0: θr(0) = 28.3 ± 3.7° (same
  *    table), taken as mean ± 2 sd = [21.0°, 35.6°] (the strip is one seed; its
  *    16-d fit window adds about a degree). The repose scene alone gives
- *    27.9 ± 2.8° (docs/data/points_sleep.csv ref_dry), inside that band. */
+ *    27.9 ± 2.8° (docs/data/points_sleep.csv ref_dry), inside that band;
+ *  - the avalanche (the steepest slope drops by >= 5°) comes at the first V of
+ *    the ramp where the calibrated θc(V) is below the strip's slope; at wetter
+ *    V the loose wet deposit may slump (grains move, the slope does not drop). */
 #include <math.h>
 #include <stdio.h>
 
@@ -29,6 +32,9 @@
 #define THETA_R_DRY 28.27   /* deg, theta_r(V = 0) of that table (5 seeds) */
 #define THETA_R_DRY_SD 3.65 /* deg, its theta_r_sd */
 #define INCLINE_DEG 45.0
+/* a relaxation that lowers the steepest sand slope by this much is the avalanche
+ * (slumps of the loose wet deposit change it by a few degrees either way) */
+#define MAIN_DROP 5.0
 
 int main(void) {
   saren_slope_dem_def d;
@@ -41,6 +47,9 @@ int main(void) {
   d.profile_x.v[0] = 0; d.profile_x.v[1] = 1.0; d.profile_x.v[2] = 1.6;
   d.profile_z.v[2] = 0; d.profile_z.v[1] = 0.03; d.profile_z.v[0] = 0.03 + tan(INCLINE_DEG * SAREN_PI / 180.0);
   saren_error err = {0};
+  saren_calib cal;
+  int have_cal = saren_calib_read(&cal, CALIB_TABLE, &err) == SAREN_OK;
+  CHECK(have_cal, "calibration table %s read (%s)", CALIB_TABLE, have_cal ? "ok" : err.msg);
   saren_slope_dem *s = saren_slope_dem_create(&d, &err);
   CHECK(s != NULL, "strip created (%s)", s ? "ok" : err.msg);
   if (!s) return check_done();
@@ -56,7 +65,7 @@ int main(void) {
   /* compressed drying ramp: V from wet to dry in half-decade steps */
   const double V[] = {1e-17, 3e-18, 1e-18, 3e-19, 1e-19, 3e-20, 1e-20, 0.0, 0.0};
   const int nv = (int)(sizeof V / sizeof V[0]);
-  int first = -1, left = st.n_left, ok = 1;
+  int first = -1, left = st.n_left, ok = 1, main_flow = -1, tc_below = -1;
   double steep_before = steep0;
   for (int k = 0; k < nv; k++) {
     saren_dem_flow f;
@@ -69,23 +78,31 @@ int main(void) {
            100 * f.sleep_share, before, after);
     CHECK(f.at_rest, "V = %g: at rest within %g s", V[k], d.relax_time_max);
     if (first < 0 && f.moved >= d.grains / 10) { first = k; steep_before = before; }
+    /* the avalanche: the steepest sand slope drops by >= MAIN_DROP; it must come at the
+     * first V where the calibrated θc(V) is below the slope (wetter steps may slump,
+     * compacting the loose wet deposit, without lowering the slope) */
+    if (have_cal) {
+      double tc = saren_calib_theta_c(&cal, V[k]);
+      printf("    calibrated theta_c(%g) = %.1f deg against the slope %.1f deg\n", V[k], tc, before);
+      if (tc_below < 0 && tc < before) tc_below = k;
+    }
+    if (main_flow < 0 && before - after >= MAIN_DROP) main_flow = k;
     if (first < 0) CHECK(f.moved <= d.grains / 100, "V = %g: no flow before the onset (%d grains moved)", V[k], f.moved);
   }
   if (ok) {
     CHECK(first > 0, "the layer flows once dry enough, not at the wet V (first flow at step %d, V = %g)", first,
           first >= 0 ? V[first] : NAN);
     CHECK(first >= 0 && V[first] < d.v_wet, "onset below V_wet");
+    CHECK(main_flow >= 0 && main_flow == tc_below,
+          "the avalanche (steepest slope down by >= %g deg) comes at the first V where the calibrated theta_c(V) < slope: "
+          "step %d (V = %g), theta_c first below the slope at step %d", MAIN_DROP, main_flow, main_flow >= 0 ? V[main_flow] : NAN,
+          tc_below);
     double fin = saren_slope_dem_steepest(s, NULL);
     double tr0 = THETA_R_DRY, sd0 = THETA_R_DRY_SD;
-    saren_calib cal;
-    saren_error cerr = {0};
-    if (saren_calib_read(&cal, CALIB_TABLE, &cerr) == SAREN_OK) {
+    if (have_cal) {
       tr0 = saren_calib_theta_r(&cal, 0.0);
       if (cal.theta_r_sd && !isnan(cal.theta_r_sd[0]) && cal.v[0] == 0.0) sd0 = cal.theta_r_sd[0];
       printf("calibration %s: theta_r(0) = %.2f +- %.2f deg\n", CALIB_TABLE, tr0, sd0);
-      saren_calib_free(&cal);
-    } else {
-      printf("(%s; using its recorded theta_r(0) = %.2f +- %.2f deg)\n", cerr.msg, tr0, sd0);
     }
     double lo = tr0 - 2 * sd0, hi = tr0 + 2 * sd0;
     CHECK(fin >= lo && fin <= hi, "flow stopped at %.1f deg, within the calibrated theta_r(0) spread [%.1f, %.1f] (from %.1f)", fin, lo, hi,
@@ -105,5 +122,6 @@ int main(void) {
            st.cpu_time, 100.0 * st.mobile_sleeping / (double)(st.mobile_sleeping + st.particle_steps));
   }
   saren_slope_dem_free(s);
+  if (have_cal) saren_calib_free(&cal);
   return check_done();
 }
