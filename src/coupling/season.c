@@ -5,6 +5,7 @@
 
 #include "saren/coupling.h"
 #include "saren/orbit.h"
+#include "season_out.h"
 
 void saren_season_def_default(saren_season_def *d) {
   d->t_start = NAN;
@@ -25,8 +26,9 @@ void saren_season_out_free(saren_season_out *o) {
   memset(o, 0, sizeof *o);
 }
 
-static saren_status add_rec(saren_season_out *o, const saren_slope *s, const saren_vstate *st, double tc, double tr,
-                            double t_age, double max_age, int event, saren_error *err) {
+/* Append one record (shared by table and DEM mode, src/coupling/season_out.h). */
+saren_status saren_season_add_rec(saren_season_out *o, const saren_slope *s, const saren_vstate *st, double tc,
+                                  double tr, double steepest, double rsl_length, int event, saren_error *err) {
   if (o->nrec > 0 && o->rec[o->nrec - 1].t >= st->t) {
     o->nrec--; /* same time as the last record (an event at a stop): replace it, keep time monotonic */
     event |= o->rec[o->nrec].event;
@@ -47,8 +49,8 @@ static saren_status add_rec(saren_season_out *o, const saren_slope *s, const sar
   r->v = st->v;
   r->theta_c = tc;
   r->theta_r = tr;
-  r->steepest = saren_slope_steepest(s, NULL);
-  r->rsl_length = saren_slope_rsl_length(s, t_age, max_age);
+  r->steepest = steepest;
+  r->rsl_length = rsl_length;
   r->volume = saren_slope_volume(s);
   r->event = event;
   memcpy(o->thickness + (size_t)o->nrec * (size_t)s->n, s->h, (size_t)s->n * sizeof *s->h);
@@ -57,7 +59,7 @@ static saren_status add_rec(saren_season_out *o, const saren_slope *s, const sar
   return SAREN_OK;
 }
 
-static saren_status add_flow(saren_season_out *o, const saren_vstate *st, const saren_flow *f, saren_error *err) {
+saren_status saren_season_add_flow(saren_season_out *o, const saren_flow_event *ev, saren_error *err) {
   if (o->nflow == o->capflow) {
     int cap = o->capflow ? 2 * o->capflow : 64;
     saren_flow_event *p = realloc(o->flow, (size_t)cap * sizeof *p);
@@ -65,9 +67,19 @@ static saren_status add_flow(saren_season_out *o, const saren_vstate *st, const 
     o->flow = p;
     o->capflow = cap;
   }
-  o->flow[o->nflow++] = (saren_flow_event){st->t, st->ls, st->v, f->mass, f->volume, f->x_top, f->x_runout,
-                                           f->x_runout - f->x_top};
+  o->flow[o->nflow++] = *ev;
   return SAREN_OK;
+}
+
+static saren_status add_rec(saren_season_out *o, const saren_slope *s, const saren_vstate *st, double tc, double tr,
+                            double t_age, double max_age, int event, saren_error *err) {
+  return saren_season_add_rec(o, s, st, tc, tr, saren_slope_steepest(s, NULL), saren_slope_rsl_length(s, t_age, max_age),
+                              event, err);
+}
+
+static saren_status add_flow(saren_season_out *o, const saren_vstate *st, const saren_flow *f, saren_error *err) {
+  saren_flow_event ev = {st->t, st->ls, st->v, f->mass, f->volume, f->x_top, f->x_runout, f->x_runout - f->x_top};
+  return saren_season_add_flow(o, &ev, err);
 }
 
 saren_status saren_season_run(const saren_season_def *def, saren_vsource *src, const saren_calib *cal,

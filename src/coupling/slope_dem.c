@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "saren/slope_dem.h"
+#include "season_out.h"
 
 #define DEG (SAREN_PI / 180.0)
 /* Generation: column spacing and vertical spacing of generated grains / d_max
@@ -568,48 +569,15 @@ saren_slope_dem *saren_slope_dem_create(const saren_slope_dem_def *d, saren_erro
 static saren_status dem_add_rec(saren_season_out *o, const saren_slope_dem *d, const saren_vstate *st, double tc, double tr,
                                 double max_age, int event, saren_error *err) {
   const saren_slope *s = &d->view;
-  if (o->nrec > 0 && o->rec[o->nrec - 1].t >= st->t) {
-    o->nrec--;
-    event |= o->rec[o->nrec].event;
-  }
-  if (o->nrec == o->caprec) {
-    int cap = o->caprec ? 2 * o->caprec : 1024;
-    saren_season_rec *r = realloc(o->rec, (size_t)cap * sizeof *r);
-    if (!r) return saren_fail(err, SAREN_ENOMEM, "season dem: out of memory for records");
-    o->rec = r;
-    double *th = realloc(o->thickness, (size_t)cap * (size_t)s->n * sizeof *th);
-    if (!th) return saren_fail(err, SAREN_ENOMEM, "season dem: out of memory for thickness records");
-    o->thickness = th;
-    o->caprec = cap;
-  }
-  saren_season_rec *r = &o->rec[o->nrec];
-  r->t = st->t;
-  r->ls = st->ls;
-  r->v = st->v;
-  r->theta_c = tc;
-  r->theta_r = tr;
-  r->steepest = saren_slope_dem_steepest(d, NULL);
-  r->rsl_length = saren_slope_rsl_length(s, st->t, max_age);
-  r->volume = saren_slope_volume(s);
-  r->event = event;
-  memcpy(o->thickness + (size_t)o->nrec * (size_t)s->n, s->h, (size_t)s->n * sizeof *s->h);
-  o->ncell = s->n;
-  o->nrec++;
-  return SAREN_OK;
+  return saren_season_add_rec(o, s, st, tc, tr, saren_slope_dem_steepest(d, NULL), saren_slope_rsl_length(s, st->t, max_age),
+                              event, err);
 }
 
 static saren_status dem_add_flow(saren_season_out *o, const saren_vstate *st, const saren_dem_flow *f, double rho_bulk,
                                  saren_error *err) {
-  if (o->nflow == o->capflow) {
-    int cap = o->capflow ? 2 * o->capflow : 64;
-    saren_flow_event *p = realloc(o->flow, (size_t)cap * sizeof *p);
-    if (!p) return saren_fail(err, SAREN_ENOMEM, "season dem: out of memory for flow events");
-    o->flow = p;
-    o->capflow = cap;
-  }
-  o->flow[o->nflow++] = (saren_flow_event){st->t, st->ls, st->v, f->volume * rho_bulk, f->volume, f->x_top, f->x_runout,
-                                           f->x_runout - f->x_top};
-  return SAREN_OK;
+  saren_flow_event ev = {st->t, st->ls, st->v, f->volume * rho_bulk, f->volume, f->x_top, f->x_runout,
+                         f->x_runout - f->x_top};
+  return saren_season_add_flow(o, &ev, err);
 }
 
 saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *src, const saren_calib *cal,
