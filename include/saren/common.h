@@ -37,6 +37,11 @@ saren_status saren_fail(saren_error *err, saren_status s, const char *fmt, ...)
 #endif
     ;
 
+/* Clocks [s]: monotonic wall time, CPU time of the calling thread, of the process. */
+double saren_wall_seconds(void);
+double saren_thread_cpu_seconds(void);
+double saren_process_cpu_seconds(void);
+
 /* "0.1.0 (git abc1234)" */
 const char *saren_version(void);
 

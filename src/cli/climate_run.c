@@ -70,17 +70,9 @@ void year_record_free(year_record *r) {
   memset(r, 0, sizeof *r);
 }
 
-double climate_wall_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+double climate_wall_now(void) { return saren_wall_seconds(); }
 
-double climate_cpu_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+double climate_cpu_now(void) { return saren_process_cpu_seconds(); }
 
 int climate_layer_of_depth(const saren_climate *c, double z) {
   double top = 0;

@@ -113,12 +113,6 @@ static int journal_read(const char *path, unsigned long long hash, int nv, int n
   return 0;
 }
 
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 typedef struct table {
   int nv, ns;
   double *c, *c_sd, *r, *r_sd, *dc, *dc_sd, *rp, *rp_sd, *rt, *rt_sd;
@@ -365,7 +359,7 @@ int cmd_calibrate(const cli_args *a) {
          nv, ns, with_repose ? " + repose" : "", nj, nread, journal, threads, t.thickness, t.length,
          t.mean_diameter * 1e6, t.diameter_spread * 1e6, o.gravity, t.world.k);
   fflush(stdout);
-  const double t0 = now_seconds();
+  const double t0 = saren_wall_seconds();
   int done = 0;
   if (cli_is_tty() && nj) cli_progress("calibrate", 0, nj, "");
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
@@ -421,7 +415,7 @@ int cmd_calibrate(const cli_args *a) {
       fflush(stdout);
       if (cli_is_tty()) {
         char extra[96];
-        double el = now_seconds() - t0;
+        double el = saren_wall_seconds() - t0;
         snprintf(extra, sizeof extra, "(%d/%d jobs, %.0f s, ~%.0f s left)", done, nj, el, el / done * (nj - done));
         cli_progress("calibrate", done, nj, extra);
       }
@@ -441,7 +435,7 @@ int cmd_calibrate(const cli_args *a) {
     for (int k = 0; k < ns; k++) nfail += tr[i * ns + k].status != 0 || (with_repose && rr[i * ns + k].status != 0);
   }
   int rc = 0;
-  if (write_output(a, &o, &t, with_repose, vols.v, &tb, tr, rr, config_text, now_seconds() - t0, &err) != SAREN_OK)
+  if (write_output(a, &o, &t, with_repose, vols.v, &tb, tr, rr, config_text, saren_wall_seconds() - t0, &err) != SAREN_OK)
     rc = cli_error(a, err.msg);
   else
     printf("wrote %s (journal %s)\n", o.output, journal);

@@ -43,12 +43,6 @@ struct saren_slope_dem {
   saren_slope_dem_stats st;
 };
 
-static double cpu_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 void saren_slope_dem_def_default(saren_slope_dem_def *d) {
   memset(d, 0, sizeof *d);
   d->world = saren_default_world_def();
@@ -280,7 +274,7 @@ saren_status saren_slope_dem_relax(saren_slope_dem *s, double V, double t, int s
   saren_dem_flow f;
   memset(&f, 0, sizeof f);
   f.x_top = f.x_runout = NAN;
-  double c0 = cpu_now();
+  double c0 = saren_thread_cpu_seconds();
   saren_status st = saren_world_set_bridge_volume(s->w, V, err);
   if (st) return st;
   saren_grains g = saren_world_grains(s->w);
@@ -342,7 +336,7 @@ saren_status saren_slope_dem_relax(saren_slope_dem *s, double V, double t, int s
         if (s->cross[c] >= s->def.track_grains) { s->view.track_t[c] = t; s->view.cover[c] = 0.0; }
   }
   update_view(s);
-  f.cpu_time = cpu_now() - c0;
+  f.cpu_time = saren_thread_cpu_seconds() - c0;
   s->st.relaxations++;
   if (!f.at_rest) s->st.not_at_rest++;
   s->st.sim_time += f.sim_time;
@@ -548,10 +542,10 @@ saren_slope_dem *saren_slope_dem_create(const saren_slope_dem_def *d, saren_erro
                          s->L - 3.0 * s->dmax, top_y + 1000.0 * s->dmax);
   saren_status st = saren_world_prepare(s->w, err);
   if (st) { saren_slope_dem_free(s); return NULL; }
-  double c0 = cpu_now();
+  double c0 = saren_thread_cpu_seconds();
   saren_dem_flow f;
   st = saren_slope_dem_relax(s, d->v_wet, 0.0, 2, &f, err);
-  s->st.settle_cpu = cpu_now() - c0;
+  s->st.settle_cpu = saren_thread_cpu_seconds() - c0;
   if (st) { saren_slope_dem_free(s); return NULL; }
   /* 2D solid fraction of the settled deposit: disk area / area under the free surface */
   g = saren_world_grains(s->w);

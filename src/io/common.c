@@ -3,6 +3,7 @@
 
 #include <stdarg.h>
 #include <stdio.h>
+#include <time.h>
 
 const char *saren_strerror(saren_status s) {
   switch (s) {
@@ -29,3 +30,13 @@ saren_status saren_fail(saren_error *err, saren_status s, const char *fmt, ...) 
 }
 
 const char *saren_version(void) { return SAREN_VERSION " (git " SAREN_GIT_REV ")"; }
+
+static double clock_seconds(clockid_t id) {
+  struct timespec ts;
+  clock_gettime(id, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+double saren_wall_seconds(void) { return clock_seconds(CLOCK_MONOTONIC); }
+double saren_thread_cpu_seconds(void) { return clock_seconds(CLOCK_THREAD_CPUTIME_ID); }
+double saren_process_cpu_seconds(void) { return clock_seconds(CLOCK_PROCESS_CPUTIME_ID); }

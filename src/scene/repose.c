@@ -38,18 +38,6 @@ double saren_pile_angle(const double *x, const double *y, int n, double x_at, do
   return atan2(y[best], x_right - x[best]) * 180.0 / SAREN_PI;
 }
 
-static double thread_cpu_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double wall_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Step until at rest (design §1 criterion, scaled by g and d) or t_max. */
 static saren_status run_to_rest(saren_world *w, const saren_repose_def *d, int phase, double t_max, double g,
                                 int *at_rest, double *elapsed, saren_error *err) {
@@ -61,7 +49,7 @@ static saren_status run_to_rest(saren_world *w, const saren_repose_def *d, int p
 
 saren_status saren_repose_run(const saren_repose_def *d, saren_repose_result *res, saren_error *err) {
   memset(res, 0, sizeof *res);
-  double t_start = wall_seconds(), c_start = thread_cpu_seconds();
+  double t_start = saren_wall_seconds(), c_start = saren_thread_cpu_seconds();
   if (d->count < 1) return saren_fail(err, SAREN_EINVAL, "grains.count = %d must be >= 1", d->count);
   if (!(d->mean_diameter > 0.0)) return saren_fail(err, SAREN_EINVAL, "grains.mean_diameter must be > 0");
   if (d->diameter_spread < 0.0 || d->diameter_spread >= d->mean_diameter)
@@ -172,8 +160,8 @@ saren_status saren_repose_run(const saren_repose_def *d, saren_repose_result *re
   }
 done:
   saren_world_destroy(w);
-  res->wall_time = wall_seconds() - t_start;
-  res->cpu_time = thread_cpu_seconds() - c_start;
+  res->wall_time = saren_wall_seconds() - t_start;
+  res->cpu_time = saren_thread_cpu_seconds() - c_start;
   return st;
 }
 

@@ -48,12 +48,6 @@ saren_tilt_def saren_default_tilt_def(void) {
   return d;
 }
 
-static double wall_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static void set_tilt(saren_world *w, double g, double theta_deg) {
   double th = theta_deg / DEG;
   saren_world_set_gravity(w, g * sin(th), -g * cos(th));
@@ -211,7 +205,7 @@ saren_status saren_tilt_check(const saren_tilt_def *d, saren_error *err) {
 saren_status saren_tilt_run(const saren_tilt_def *d, saren_tilt_result *res, saren_error *err) {
   memset(res, 0, sizeof *res);
   res->theta_c = res->theta_r = res->theta_c_bed = res->surface_tilt0 = res->surface_tilt_c = NAN;
-  const double t_start = wall_seconds();
+  const double t_start = saren_wall_seconds();
   saren_status st0 = saren_tilt_check(d, err);
   if (st0) return st0;
   const double dmean = d->mean_diameter, dmax = dmean + d->diameter_spread;
@@ -391,7 +385,7 @@ done:
   saren_world_destroy(w);
   if (rng) gsl_rng_free(rng);
   free(bx); free(br); free(x_start); free(y_start);
-  res->wall_time = wall_seconds() - t_start;
+  res->wall_time = saren_wall_seconds() - t_start;
   return st;
 }
 
