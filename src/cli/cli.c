@@ -68,6 +68,11 @@ void cli_progress_end(void) {
   fflush(stderr);
 }
 
+int cli_threads(int requested, int jobs) {
+  int t = requested > 0 ? requested : cli_ncores();
+  return t > jobs ? (jobs > 0 ? jobs : 1) : t;
+}
+
 int cli_ncores(void) {
   long n = sysconf(_SC_NPROCESSORS_ONLN);
   return n > 0 ? (int)n : 1;

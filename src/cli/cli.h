@@ -39,6 +39,9 @@ void cli_progress_end(void);
 /* Default thread count: number of online cores. */
 int cli_ncores(void);
 
+/* Threads for `jobs` independent jobs: `requested` (0 = all cores), at most jobs. */
+int cli_threads(int requested, int jobs);
+
 /* Subcommands: each takes the parsed args and returns the exit code. */
 int cmd_repose(const cli_args *a);
 int cmd_tilt(const cli_args *a);

@@ -352,8 +352,7 @@ int cmd_calibrate(const cli_args *a) {
       if (!tr[i * ns + k].done) jobs[nj++] = (job){0, i, k};
       if (with_repose && !rr[i * ns + k].done) jobs[nj++] = (job){1, i, k};
     }
-  int threads = o.threads > 0 ? o.threads : cli_ncores();
-  if (threads > nj) threads = nj > 0 ? nj : 1;
+  int threads = cli_threads(o.threads, nj);
   printf("saren calibrate: %d volumes x %d seeds (tilt%s): %d jobs to run, %d from %s; %d threads; layer %g x %g d, "
          "d = %g +- %g um, g = %g m/s^2, k = %g N/m\n",
          nv, ns, with_repose ? " + repose" : "", nj, nread, journal, threads, t.thickness, t.length,

@@ -268,8 +268,7 @@ int cmd_tilt(const cli_args *a) {
   char msg[1200];
   if (cli_ensure_parent_dir(o.output, msg, sizeof msg)) return cli_error(a, msg);
   char *config_text = saren_config_dump(keys, nk);
-  int threads = o.threads > 0 ? o.threads : cli_ncores();
-  if (threads > o.seeds) threads = o.seeds;
+  int threads = cli_threads(o.threads, o.seeds);
   saren_tilt_result *res = calloc((size_t)o.seeds, sizeof *res);
   saren_status *status = calloc((size_t)o.seeds, sizeof *status);
   saren_error *errs = calloc((size_t)o.seeds, sizeof *errs);
