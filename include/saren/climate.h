@@ -49,8 +49,22 @@ typedef enum saren_climate_solver {
 typedef enum saren_bridge_phase {
   SAREN_PHASE_ABSENT = 0, /* no liquid: dry salt / no meniscus (residual water evaporates) */
   SAREN_PHASE_LIQUID = 1, /* brine (salt mode) or capillary water: exchanges with pore vapour */
-  SAREN_PHASE_FROZEN = 2  /* below the eutectic (or freezing) point: volume kept, no exchange */
+  SAREN_PHASE_FROZEN = 2, /* below the eutectic (or freezing) point: volume kept, no exchange */
+  SAREN_PHASE_RESIDUE = 3 /* equilibrium exchange only: effloresced (salt) or broken (capillary) bridge whose
+                             released water is still evaporating; the pore is pinned at ERH (or RH_cap) */
 } saren_bridge_phase;
+
+/* A layer without a liquid or frozen bridge (no cohesion): ABSENT or RESIDUE. */
+static inline int saren_phase_is_dry(int phase) {
+  return phase == SAREN_PHASE_ABSENT || phase == SAREN_PHASE_RESIDUE;
+}
+
+/* How bridge water exchanges with the pore vapour (docs/climate.md). */
+typedef enum saren_exchange_model {
+  SAREN_EXCHANGE_EQUILIBRIUM = 0, /* bridges in local equilibrium with their pore (k_ex -> infinity): unknown
+                                     per layer is the total water m = phi rho + w, split by phase (default) */
+  SAREN_EXCHANGE_KINETIC = 1      /* finite, diffusion-limited exchange rate k_ex: rho and w separate unknowns */
+} saren_exchange_model;
 
 /* Events of saren_climate_advance_to_event. */
 typedef enum saren_climate_event {
@@ -83,7 +97,8 @@ typedef struct saren_climate_def {
   double diff_t_ref;      /* [K] (200) */
   double diff_p_ref;      /* [Pa] (600) */
   double diff_t_exp;      /* D ∝ T^exp / p (1.81) */
-  double exchange_factor; /* multiplies the diffusion-limited exchange rate k_ex (1) */
+  int exchange;           /* saren_exchange_model (docs/climate-numerics.md: equilibrium, the default, against kinetic) */
+  double exchange_factor; /* kinetic exchange: multiplies the diffusion-limited exchange rate k_ex (1) */
   double a_min;           /* smallest exchange radius of a bridge [m] (0.5e-6: roughness scale, design §1) */
   double capillary_freeze;/* capillary mode: freezing temperature [K] (273.15) */
   double surface_tension; /* of water [N m^-1] for the Kelvin radius (0.076 near 250 K) */

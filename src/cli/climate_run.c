@@ -43,6 +43,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
       {"run.spinup_tol", SAREN_KEY_DOUBLE, &o->spinup_tol, 1e-6, 10, NULL, "K", "spin-up ends when the sol-mean bottom temperature of the last sol repeats within this", 0},
       {"run.v_init", SAREN_KEY_DOUBLE, &d->v_init, 0, 1e-15, NULL, "m^3", "initial bridge volume in every layer", 0},
       {"bridge.coordination", SAREN_KEY_DOUBLE, &d->coordination, 1, 14, NULL, "", "contacts per grain (6: random packing, German 2014)", 0},
+      {"bridge.exchange", SAREN_KEY_ENUM, &d->exchange, 0, 0, "equilibrium|kinetic", "", "bridges in equilibrium with their pore, or a finite diffusion-limited exchange rate (docs/climate-numerics.md)", 0},
       {"bridge.exchange_factor", SAREN_KEY_DOUBLE, &d->exchange_factor, 1e-9, 1e3, NULL, "", "factor on the diffusion-limited exchange rate", 0},
       {"bridge.a_min", SAREN_KEY_DOUBLE, &d->a_min, 1e-9, 1e-4, NULL, "m", "smallest exchange radius of a bridge (roughness scale)", 0},
       {"bridge.surface_tension", SAREN_KEY_DOUBLE, &d->surface_tension, 0.01, 0.2, NULL, "N/m", "water surface tension for the Kelvin radius", 0},
@@ -122,8 +123,8 @@ int climate_run_span(const saren_site *site, const saren_climate_def *def, doubl
       if (saren_climate_advance_to_event(c, tt, &te, &kind, err) != SAREN_OK) { rc = 1; break; }
       if (kind != SAREN_EVENT_NONE) {
         int q1 = saren_climate_phase_at_depth(c, 0.01), q5 = saren_climate_phase_at_depth(c, 0.05);
-        if (p1 == SAREN_PHASE_LIQUID && q1 == SAREN_PHASE_ABSENT) push_event(&rec->ev1, &rec->ne1, &rec->cap1, saren_climate_ls(c));
-        if (p5 == SAREN_PHASE_LIQUID && q5 == SAREN_PHASE_ABSENT) push_event(&rec->ev5, &rec->ne5, &rec->cap5, saren_climate_ls(c));
+        if (p1 == SAREN_PHASE_LIQUID && saren_phase_is_dry(q1)) push_event(&rec->ev1, &rec->ne1, &rec->cap1, saren_climate_ls(c));
+        if (p5 == SAREN_PHASE_LIQUID && saren_phase_is_dry(q5)) push_event(&rec->ev5, &rec->ne5, &rec->cap5, saren_climate_ls(c));
         p1 = q1;
         p5 = q5;
       }

@@ -86,8 +86,10 @@ static int gsl_run(const saren_site *site, const saren_climate_def *def, double 
   memcpy(y, y0, sizeof(double) * (size_t)n);
   /* absolute tolerance per unknown as in cvode.c, expressed relative to atol */
   double sR = saren_vapour_density(saren_psat_ice(210.0), 210.0), sW = 1e-18 * SAREN_RHO_WATER * saren_climate_contacts(c);
-  int nv = saren_climate_nv(c);
-  for (int i = 0; i < n; i++) scale[i] = (i % nv == 1) ? sR : (i % nv == 2) ? sW : 100.0;
+  int nv = saren_climate_nv(c), eq = saren_climate_equilibrium(c);
+  double phi = site->porosity;
+  for (int i = 0; i < n; i++)
+    scale[i] = eq ? ((i % nv == 1) ? phi * sR : 100.0) : (i % nv == 1) ? sR : (i % nv == 2) ? sW : 100.0;
   gsl_odeiv2_system sys = {g_f, g_jac, (size_t)n, &g};
   /* the driver wires stepper, control and evolve together (msbdf needs it) */
   gsl_odeiv2_driver *drv = gsl_odeiv2_driver_alloc_scaled_new(&sys, T, 1.0, d.atol, d.rtol, 1.0, 0.0, scale);
@@ -129,8 +131,8 @@ static int gsl_run(const saren_site *site, const saren_climate_def *def, double 
           signed char after[256];
           saren_climate_profiles(c, NULL, NULL, NULL, after);
           double ls = saren_orbit_ls(t);
-          if (before[j1] == SAREN_PHASE_LIQUID && after[j1] == SAREN_PHASE_ABSENT) push(&rec->ev1, &rec->ne1, &rec->cap1, ls);
-          if (before[j5] == SAREN_PHASE_LIQUID && after[j5] == SAREN_PHASE_ABSENT) push(&rec->ev5, &rec->ne5, &rec->cap5, ls);
+          if (before[j1] == SAREN_PHASE_LIQUID && saren_phase_is_dry(after[j1])) push(&rec->ev1, &rec->ne1, &rec->cap1, ls);
+          if (before[j5] == SAREN_PHASE_LIQUID && saren_phase_is_dry(after[j5])) push(&rec->ev5, &rec->ne5, &rec->cap5, ls);
           gsl_odeiv2_evolve_reset(e);
           gsl_odeiv2_step_reset(s);
         }
@@ -186,7 +188,7 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
     saren_climate_destroy(c);
     return cli_error(a, err.msg);
   }
-  int n = saren_climate_layers(c) * saren_climate_nv(c), N = saren_climate_layers(c);
+  int n = saren_climate_state_length(c), N = saren_climate_layers(c);
   double *y = malloc(sizeof(double) * (size_t)n);
   signed char *ph = malloc((size_t)N);
   memcpy(y, saren_climate_state(c), sizeof(double) * (size_t)n);

@@ -104,9 +104,9 @@ static saren_status define_output(saren_nc *nc, const climate_opts *o, const sar
   TRY(saren_nc_def_var(nc, "bridge_volume", 'd', 2, td, "m3", "water volume of one liquid bridge between two grains", NULL));
   TRY(saren_nc_att_text(nc, "bridge_volume", "coordinates", "ls sol"));
   TRY(saren_nc_def_var(nc, "phase", 'b', 2, td, NULL, "phase of the bridges of the layer", NULL));
-  signed char fv[] = {0, 1, 2};
-  TRY(saren_nc_att_bytes(nc, "phase", "flag_values", 3, fv));
-  TRY(saren_nc_att_text(nc, "phase", "flag_meanings", "absent liquid frozen"));
+  signed char fv[] = {SAREN_PHASE_ABSENT, SAREN_PHASE_LIQUID, SAREN_PHASE_FROZEN, SAREN_PHASE_RESIDUE};
+  TRY(saren_nc_att_bytes(nc, "phase", "flag_values", 4, fv));
+  TRY(saren_nc_att_text(nc, "phase", "flag_meanings", "absent liquid frozen effloresced_residue_drying"));
   TRY(saren_nc_att_text(nc, "phase", "coordinates", "ls sol"));
   /* site parameters (SI) */
   TRY(saren_nc_att_text(nc, NULL, "site", s->name));
@@ -320,7 +320,7 @@ int climate_spun_state(const saren_site *site, const saren_climate_def *def, dou
   if (!c) return 1;
   if (saren_climate_advance(c, SAREN_MARS_YEAR_S, err) != SAREN_OK) { saren_climate_destroy(c); return 1; }
   int N = saren_climate_layers(c);
-  *n = N * saren_climate_nv(c);
+  *n = saren_climate_state_length(c);
   *y = malloc(sizeof(double) * (size_t)*n);
   *ph = malloc((size_t)N);
   memcpy(*y, saren_climate_state(c), sizeof(double) * (size_t)*n);

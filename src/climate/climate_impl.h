@@ -11,7 +11,15 @@
 
 #include "column.h"
 
-enum { IT = 0, IR = 1, IW = 2, IF = 3 }; /* offsets in a layer: T, rho, w, T_flat */
+/* offsets in a layer. Kinetic exchange: T, rho, w[, T_flat] (IF = 3);
+ * equilibrium exchange: T, m = phi rho + w[, T_flat] (IM = 1, T_flat at 2): c->iF. */
+enum { IT = 0, IR = 1, IW = 2, IF = 3, IM = 1 };
+
+/* one layer's temperature, pore vapour density, bridge water and (equilibrium
+ * exchange) dw/dm at fixed T, whichever the exchange model */
+typedef struct col_layer {
+  double T, rho, w, dwdm;
+} col_layer;
 
 struct saren_climate {
   col_params p;
@@ -21,6 +29,14 @@ struct saren_climate {
   void (*fctx_free)(void *); /* owned forcing context (site version), or NULL */
 
   int N, nv, n;      /* layers, unknowns per layer, total unknowns */
+  int eq;            /* 1: equilibrium exchange (unknown m per layer), 0: kinetic (rho and w) */
+  int iF;            /* offset of T_flat in a layer (nv - 1 with the flat column) */
+  double b_salt;     /* ideal brine: a_w = w / (w + b_salt), b_salt = i n_s M_w n_c [kg m^-3] */
+  double *wf;        /* equilibrium exchange: water of each layer's frozen bridges [kg m^-3] (c->y + n) */
+  col_layer *lay;    /* scratch: layer states of one RHS call */
+  int force_cached;  /* force_v holds the forcing at force_t */
+  double force_t;
+  col_forcing_value force_v;
   double *zc, *dz, *h; /* centre depth [m], thickness [m], centre spacing h[j] = zc[j+1]-zc[j] */
   double n_c;        /* contacts per m^3 */
   double R_grain;    /* grain radius [m] */
@@ -61,6 +77,7 @@ void col_initial_phases(saren_climate *c);
 double col_rho_eq(const saren_climate *c, int j, const double *y);
 double col_kex(const saren_climate *c, int j, const double *y, double p);
 double col_stiffness_ratio(saren_climate *c);
+void col_layer_get(const saren_climate *c, int j, const double *y, int phase, col_layer *s);
 
 /* cvode.c */
 saren_status cv_setup(saren_climate *c, saren_error *err);

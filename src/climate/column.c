@@ -140,13 +140,106 @@ static double exchange(const saren_climate *c, int ph, double T, double rho, dou
 }
 
 double col_rho_eq(const saren_climate *c, int j, const double *y) {
-  const double *l = y + c->nv * j;
-  return rho_eq_of(c, c->phase[j], l[IT], l[IW], rho_sat_liq(l[IT]));
+  col_layer s;
+  col_layer_get(c, j, y, c->phase[j], &s);
+  if (c->eq) return s.rho; /* the pore is at equilibrium by construction */
+  return rho_eq_of(c, c->phase[j] == SAREN_PHASE_RESIDUE ? SAREN_PHASE_ABSENT : c->phase[j], s.T, s.w, rho_sat_liq(s.T));
 }
 
 double col_kex(const saren_climate *c, int j, const double *y, double p) {
+  col_layer s;
+  col_layer_get(c, j, y, c->phase[j], &s);
+  return kex_of(c, s.T, s.w, p);
+}
+
+/* ---------------- equilibrium exchange: splitting m = φρ + w ----------------
+ *
+ * With bridges in local equilibrium with their pore (the k_ex → ∞ limit of the
+ * kinetic law above: at the defaults k_ex/φ ≈ 8e3 s⁻¹, milliseconds), a layer's
+ * one water unknown is m = φρ + w [kg m⁻³ of bulk], and the phase says how it
+ * splits:
+ *   ABSENT   w = 0,                 ρ = m/φ                 (dry salt / no meniscus)
+ *   LIQUID   ρ = ρ_eq(w, T), solved  φ ρ_eq(w, T) + w = m:
+ *              salt (ideal brine, a_w = w/(w + b)): the positive root of
+ *              w² − w (m − A − b) − m b = 0, A = φ ρ_sat,liq(T);
+ *              capillary (Kelvin): Newton on φ K(w) ρ_sat,liq + w = m (bracketed)
+ *   FROZEN   w = w_f (kept since freezing), ρ = (m − w_f)/φ
+ *   RESIDUE  ρ = ERH ρ_sat,liq(T) (salt) or RH_cap ρ_sat,liq (capillary), w = m − φρ:
+ *            the effloresced residue dries with the pore pinned at the threshold, as the
+ *            kinetic residue law does in its fast limit; at w = 0 the layer is ABSENT,
+ *            and if it gains water back to the efflorescence amount w_eps it is LIQUID
+ *            again (continuous: a_w(w_eps) = ERH). The kinetic model instead keeps the
+ *            residue until the pore reaches DRH (docs/climate.md).
+ * ρ is continuous at efflorescence (a_w = ERH), at freezing and at the end of a
+ * residue; it jumps down at deliquescence (the salt takes up the pore's vapour). */
+static double eq_liquid_salt(const saren_climate *c, double A, double m, double *dwdm) {
+  if (!(m > 0)) { *dwdm = 1.0; return 0.0; }
+  double b = c->b_salt, s = m - A - b, disc = sqrt(s * s + 4.0 * m * b);
+  double w = s >= 0 ? 0.5 * (s + disc) : 2.0 * m * b / (disc - s);
+  *dwdm = (w + b) / disc;
+  return w;
+}
+
+/* largest Newton iterations of the capillary split (converges in < 10 from the bracket) */
+#define CAP_SPLIT_ITER 60
+
+static double eq_liquid_capillary(const saren_climate *c, double A, double T, double m, double *dwdm) {
+  if (!(m > 0)) { *dwdm = 1.0; return 0.0; }
+  const double R = c->R_grain, g = c->def.surface_tension;
+  double lo = m - A > 0 ? m - A : 0.0, hi = m, w = 0.5 * (lo + hi), dG = 1.0;
+  for (int it = 0; it < CAP_SPLIT_ITER; it++) {
+    double V = w / c->w_per_v, K = saren_kelvin_factor(V, R, T, g);
+    double r = saren_kelvin_radius_of_volume(V, R);
+    double dK = (w > 0 && r > 0) ? K * g * SAREN_V_MOLAR_WATER / (SAREN_R_GAS * T * r) / (2.0 * w) : 0.0;
+    double G = A * K + w - m;
+    dG = 1.0 + A * dK;
+    if (G > 0) hi = w; else lo = w;
+    double wn = w - G / dG;
+    if (!(wn > lo && wn < hi)) wn = 0.5 * (lo + hi);
+    if (fabs(wn - w) <= 1e-15 * m) { w = wn; break; }
+    w = wn;
+  }
+  *dwdm = 1.0 / dG;
+  return w;
+}
+
+/* threshold RH (w.r.t. liquid) of the residue phase: ERH or RH_cap */
+static double residue_rh(const saren_climate *c) {
+  return c->p.mode == SAREN_BRIDGE_SALT ? c->p.erh : c->p.capillary_rh;
+}
+
+void col_layer_get(const saren_climate *c, int j, const double *y, int ph, col_layer *s) {
   const double *l = y + c->nv * j;
-  return kex_of(c, l[IT], l[IW], p);
+  s->T = l[IT];
+  if (!c->eq) {
+    s->rho = l[IR];
+    s->w = l[IW];
+    s->dwdm = 0.0;
+    return;
+  }
+  const double phi = c->p.porosity, m = l[IM];
+  switch (ph) {
+  case SAREN_PHASE_LIQUID: {
+    double rsl = rho_sat_liq(s->T), A = phi * rsl;
+    s->w = c->p.mode == SAREN_BRIDGE_SALT ? eq_liquid_salt(c, A, m, &s->dwdm) : eq_liquid_capillary(c, A, s->T, m, &s->dwdm);
+    s->rho = (m - s->w) / phi;
+    break;
+  }
+  case SAREN_PHASE_FROZEN:
+    s->w = c->wf[j];
+    s->rho = (m - s->w) / phi;
+    s->dwdm = 0.0;
+    break;
+  case SAREN_PHASE_RESIDUE:
+    s->rho = residue_rh(c) * rho_sat_liq(s->T);
+    s->w = m - phi * s->rho;
+    s->dwdm = 1.0;
+    break;
+  default:
+    s->rho = m / phi;
+    s->w = 0.0;
+    s->dwdm = 0.0;
+  }
 }
 
 /* Skin temperature from q_abs = e_coef T⁴ + c_top (T − T0): Newton from the
@@ -166,14 +259,29 @@ static double solve_skin(double q_abs, double e_coef, double c_top, double T0) {
   return T;
 }
 
+/* The forcing at t, cached for the repeated calls at one time (the difference-quotient
+ * Jacobian, the root functions): the site forcing depends on t alone; a change of
+ * forcing parameters (tests) goes with saren_climate_set_state, which clears the cache. */
+static void col_force(saren_climate *c, double t, col_forcing_value *fv) {
+  if (c->force_cached && t == c->force_t) {
+    *fv = c->force_v;
+    return;
+  }
+  memset(fv, 0, sizeof *fv);
+  fv->sun_g = 1.0;
+  c->force(c->fctx, t, fv);
+  c->force_v = *fv;
+  c->force_t = t;
+  c->force_cached = 1;
+}
+
 typedef struct top_state {
   double Ts, Tfs, F0, Ff0, rho_top, p;
 } top_state;
 
 static void top_boundary(saren_climate *c, double t, const double *y, top_state *ts) {
   col_forcing_value fv;
-  memset(&fv, 0, sizeof fv);
-  c->force(c->fctx, t, &fv);
+  col_force(c, t, &fv);
   const col_params *p = &c->p;
   double T0 = y[IT];
   double eps = p->emissivity, es = eps * SAREN_SIGMA_SB;
@@ -183,7 +291,7 @@ static void top_boundary(saren_climate *c, double t, const double *y, top_state 
   switch (p->heat_mode) {
   case COL_HEAT_BALANCE:
     if (p->flat_column) {
-      double Tf0 = y[IF];
+      double Tf0 = y[c->iF];
       ts->Tfs = solve_skin(fv.flat_sw_abs + fv.flat_lw_abs, es, c->c_top, Tf0);
       ts->Ff0 = c->c_top * (ts->Tfs - Tf0);
       double tfs2 = ts->Tfs * ts->Tfs;
@@ -228,14 +336,16 @@ double col_surface_temperature(saren_climate *c, double t, const double *y) {
 /* ---------------- right-hand side ---------------- */
 
 void col_rhs(saren_climate *c, double t, const double *y, double *ydot) {
-  const int N = c->N, nv = c->nv;
+  const int N = c->N, nv = c->nv, iF = c->iF;
   const col_params *p = &c->p;
   top_state ts;
   top_boundary(c, t, y, &ts);
   const double k = p->conductivity, rc = p->heat_capacity, phi = p->porosity;
   const double dfac = phi / p->tortuosity;
   const int heat = p->heat_mode != COL_HEAT_OFF;
-  const int flat = nv > 3;
+  const int flat = iF > 0;
+  col_layer *L = c->lay;
+  for (int j = 0; j < N; j++) col_layer_get(c, j, y, c->phase[j], &L[j]);
 
   /* fluxes at the top face of layer j: Fin (heat), Jin (vapour), Ffin (flat heat) */
   double Fin = ts.F0, Ffin = ts.Ff0, Jin;
@@ -244,7 +354,7 @@ void col_rhs(saren_climate *c, double t, const double *y, double *ydot) {
   } else {
     double T0 = y[IT];
     double Dt = dfac * saren_vapour_diffusivity(&c->def, 0.5 * (T0 + ts.Ts), ts.p);
-    Jin = Dt * (ts.rho_top - y[IR]) / (0.5 * c->dz[0]);
+    Jin = Dt * (ts.rho_top - L[0].rho) / (0.5 * c->dz[0]);
   }
   for (int j = 0; j < N; j++) {
     const double *l = y + nv * j;
@@ -254,19 +364,27 @@ void col_rhs(saren_climate *c, double t, const double *y, double *ydot) {
       const double *u = l + nv;
       Fout = k * (l[IT] - u[IT]) / c->h[j];
       double Dm = dfac * saren_vapour_diffusivity(&c->def, 0.5 * (l[IT] + u[IT]), ts.p);
-      Jout = Dm * (l[IR] - u[IR]) / c->h[j];
-      if (flat) Ffout = k * (l[IF] - u[IF]) / c->h[j];
+      Jout = Dm * (L[j].rho - L[j + 1].rho) / c->h[j];
+      if (flat) Ffout = k * (l[iF] - u[iF]) / c->h[j];
     } else {
       Fout = -c->def.geothermal_flux;
       Jout = 0;
       if (flat) Ffout = -c->def.geothermal_flux;
     }
-    double E = exchange(c, c->phase[j], l[IT], l[IR], l[IW], ts.p);
-    double dzj = c->dz[j];
+    double dzj = c->dz[j], E;
+    if (c->eq) {
+      /* d(φρ + w)/dt is the vapour convergence; the bridges take dw/dm of it (at fixed T:
+       * the share moved by the temperature change alone is of order φ ∂ρ_eq/∂T and is
+       * left out of the latent heat, which is itself < 1e-3 K per sol here) */
+      d[IM] = (Jin - Jout) / dzj;
+      E = L[j].dwdm * d[IM];
+    } else {
+      E = exchange(c, c->phase[j], l[IT], l[IR], l[IW], ts.p);
+      d[IR] = (Jin - Jout - E * dzj) / (phi * dzj);
+      d[IW] = E;
+    }
     d[IT] = heat ? (Fin - Fout + (p->latent_heat ? SAREN_LATENT_VAP * E * dzj : 0.0)) / (rc * dzj) : 0.0;
-    d[IR] = (Jin - Jout - E * dzj) / (phi * dzj);
-    d[IW] = E;
-    if (flat) d[IF] = heat ? (Ffin - Ffout) / (rc * dzj) : 0.0;
+    if (flat) d[iF] = heat ? (Ffin - Ffout) / (rc * dzj) : 0.0;
     Fin = Fout;
     Jin = Jout;
     Ffin = Ffout;
@@ -275,17 +393,24 @@ void col_rhs(saren_climate *c, double t, const double *y, double *ydot) {
 
 /* ---------------- roots and phases ---------------- */
 
+static double layer_w(const saren_climate *c, const double *y, int j) {
+  col_layer s;
+  col_layer_get(c, j, y, c->phase[j], &s);
+  return s.w;
+}
+
 static double volume_interp(const saren_climate *c, const double *y, double z) {
-  int N = c->N, nv = c->nv;
-  if (z <= c->zc[0]) return y[IW] / c->w_per_v;
-  if (z >= c->zc[N - 1]) return y[nv * (N - 1) + IW] / c->w_per_v;
+  int N = c->N;
+  if (z <= c->zc[0]) return layer_w(c, y, 0) / c->w_per_v;
+  if (z >= c->zc[N - 1]) return layer_w(c, y, N - 1) / c->w_per_v;
   int j = 0;
   while (j + 1 < N && c->zc[j + 1] < z) j++;
   double f = (z - c->zc[j]) / c->h[j];
-  return ((1 - f) * y[nv * j + IW] + f * y[nv * (j + 1) + IW]) / c->w_per_v;
+  return ((1 - f) * layer_w(c, y, j) + f * layer_w(c, y, j + 1)) / c->w_per_v;
 }
 
-static void thresholds(const saren_climate *c, int ph, double T, double *wet, double *dry) {
+/* humidity thresholds (w.r.t. liquid): wet = DRH(T) or RH_cap, dry = ERH or RH_cap */
+static void thresholds(const saren_climate *c, double T, double *wet, double *dry) {
   if (c->p.mode == SAREN_BRIDGE_SALT) {
     *wet = drh_of_T(&c->p, T);
     *dry = c->p.erh;
@@ -293,64 +418,80 @@ static void thresholds(const saren_climate *c, int ph, double T, double *wet, do
     *wet = c->p.capillary_rh;
     *dry = c->p.capillary_rh;
   }
-  (void)ph;
 }
 
 void col_roots(saren_climate *c, double t, const double *y, double *g) {
-  const int N = c->N, nv = c->nv;
+  const int N = c->N;
   const double Te = freeze_T(c);
   for (int j = 0; j < N; j++) {
-    const double *l = y + nv * j;
     int ph = c->phase[j];
-    double T = l[IT];
-    double rhl = l[IR] / rho_sat_liq(T);
+    col_layer s;
+    col_layer_get(c, j, y, ph, &s);
+    double T = s.T, rsl = rho_sat_liq(T);
     double wet, dry;
-    thresholds(c, ph, T, &wet, &dry);
+    thresholds(c, T, &wet, &dry);
+    g[2 * j + 1] = T - Te;
     /* below the freezing point a dry salt cannot deliquesce: its humidity root is
      * switched off (the temperature root reports the crossing of T_e instead) */
-    if (ph == SAREN_PHASE_ABSENT) g[2 * j] = T >= Te ? rhl - wet : 1.0;
-    else if (ph == SAREN_PHASE_LIQUID) g[2 * j] = rho_eq_of(c, ph, T, l[IW], rho_sat_liq(T)) / rho_sat_liq(T) - dry;
-    else g[2 * j] = 1.0;
-    g[2 * j + 1] = T - Te;
+    if (ph == SAREN_PHASE_ABSENT) g[2 * j] = T >= Te ? s.rho / rsl - wet : 1.0;
+    else if (ph == SAREN_PHASE_LIQUID) {
+      /* efflorescence / meniscus loss: the bridge's own equilibrium RH falls through the threshold */
+      double req = c->eq ? s.rho : rho_eq_of(c, ph, T, s.w, rsl);
+      g[2 * j] = req / rsl - dry;
+    } else if (ph == SAREN_PHASE_RESIDUE) {
+      /* residue dried (w -> 0), or water back to the efflorescence amount (-> LIQUID) */
+      g[2 * j] = s.w / c->w_eps;
+      g[2 * j + 1] = s.w / c->w_eps - 1.0;
+    } else g[2 * j] = 1.0;
   }
   if (c->nroots > 2 * N) g[2 * N] = c->th_on ? volume_interp(c, y, c->th_depth) - c->th_v : 1.0;
   if (c->nroots > 2 * N + 1) {
     col_forcing_value fv;
-    memset(&fv, 0, sizeof fv);
-    fv.sun_g = 1.0;
-    c->force(c->fctx, t, &fv);
+    col_force(c, t, &fv);
     g[2 * N + 1] = fv.sun_g;
   }
 }
 
 int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir, int *kind, int *layer) {
-  const int N = c->N, nv = c->nv;
+  const int N = c->N;
   const double Te = freeze_T(c);
   int changed = 0;
   *kind = SAREN_EVENT_NONE;
   *layer = -1;
   for (int j = 0; j < N; j++) {
-    const double *l = y + nv * j;
-    double T = l[IT];
-    double rhl = l[IR] / rho_sat_liq(T);
-    int dH = dir ? dir[2 * j] : 0, dT = dir ? dir[2 * j + 1] : 0;
     int ph0 = c->phase[j], ph = ph0, ev = SAREN_EVENT_NONE;
-    /* temperature first */
-    if (ph == SAREN_PHASE_LIQUID && (dT < 0 || (dT == 0 && T < Te))) { ph = SAREN_PHASE_FROZEN; ev = SAREN_EVENT_FREEZE; }
-    else if (ph == SAREN_PHASE_FROZEN && (dT > 0 || (dT == 0 && T > Te))) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_MELT; }
-    double wet, dry;
-    thresholds(c, ph, T, &wet, &dry);
-    if (ph == SAREN_PHASE_ABSENT && T >= Te && (dH > 0 || rhl >= wet)) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }
-    else if (ph == SAREN_PHASE_LIQUID && dH < 0) {
-      /* efflorescence: the bridge's own water activity (its equilibrium RH) fell
-       * through ERH; a fresh brine whose activity rises through ERH while it takes
-       * up water does not effloresce (direction of the root) */
-      ph = SAREN_PHASE_ABSENT;
-      ev = SAREN_EVENT_DRYING;
+    col_layer s;
+    col_layer_get(c, j, y, ph0, &s);
+    double T = s.T, rhl = s.rho / rho_sat_liq(T);
+    int dH = dir ? dir[2 * j] : 0, dT = dir ? dir[2 * j + 1] : 0;
+    if (ph == SAREN_PHASE_RESIDUE) {
+      if (dT > 0) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }
+      else if (dH < 0) ph = SAREN_PHASE_ABSENT; /* its water is gone: no bridge event */
+    } else {
+      /* temperature first */
+      if (ph == SAREN_PHASE_LIQUID && (dT < 0 || (dT == 0 && T < Te))) {
+        ph = SAREN_PHASE_FROZEN;
+        ev = SAREN_EVENT_FREEZE;
+        if (c->eq) c->wf[j] = s.w; /* volume kept while frozen */
+      } else if (ph == SAREN_PHASE_FROZEN && (dT > 0 || (dT == 0 && T > Te))) {
+        ph = SAREN_PHASE_LIQUID;
+        ev = SAREN_EVENT_MELT;
+      }
+      double wet, dry;
+      thresholds(c, T, &wet, &dry);
+      if (ph == SAREN_PHASE_ABSENT && T >= Te && (dH > 0 || rhl >= wet)) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }
+      else if (ph == SAREN_PHASE_LIQUID && ph0 == SAREN_PHASE_LIQUID && dH < 0) {
+        /* efflorescence: the bridge's own water activity (its equilibrium RH) fell
+         * through ERH; a fresh brine whose activity rises through ERH while it takes
+         * up water does not effloresce (direction of the root). With equilibrium
+         * exchange the released water is a RESIDUE that dries with the pore at ERH. */
+        ph = c->eq ? SAREN_PHASE_RESIDUE : SAREN_PHASE_ABSENT;
+        ev = SAREN_EVENT_DRYING;
+      }
     }
     if (ph != ph0) {
       c->phase[j] = (signed char)ph;
-      if (!changed) { *kind = ev; *layer = j; }
+      if (*kind == SAREN_EVENT_NONE && ev != SAREN_EVENT_NONE) { *kind = ev; *layer = j; }
       changed++;
     }
   }
@@ -361,12 +502,26 @@ void col_initial_phases(saren_climate *c) {
   const double Te = freeze_T(c);
   for (int j = 0; j < c->N; j++) {
     const double *l = c->y + c->nv * j;
-    double T = l[IT], rhl = l[IR] / rho_sat_liq(T);
+    double T = l[IT], rsl = rho_sat_liq(T);
     double wet, dry;
-    thresholds(c, 0, T, &wet, &dry);
-    if (l[IW] > 0 && T < Te) c->phase[j] = SAREN_PHASE_FROZEN;
-    else if (T >= Te && (rhl >= wet || (l[IW] > 0 && rhl >= dry))) c->phase[j] = SAREN_PHASE_LIQUID;
-    else c->phase[j] = SAREN_PHASE_ABSENT;
+    thresholds(c, T, &wet, &dry);
+    if (!c->eq) {
+      double rhl = l[IR] / rsl;
+      if (l[IW] > 0 && T < Te) c->phase[j] = SAREN_PHASE_FROZEN;
+      else if (T >= Te && (rhl >= wet || (l[IW] > 0 && rhl >= dry))) c->phase[j] = SAREN_PHASE_LIQUID;
+      else c->phase[j] = SAREN_PHASE_ABSENT;
+      continue;
+    }
+    /* equilibrium: a brine (or meniscus) exists if the liquid split of m holds it at or
+     * above the dry threshold; otherwise the water is vapour (ABSENT) */
+    col_layer dry_s, liq;
+    col_layer_get(c, j, c->y, SAREN_PHASE_ABSENT, &dry_s);
+    col_layer_get(c, j, c->y, SAREN_PHASE_LIQUID, &liq);
+    int brine = liq.w > 0 && liq.rho / rsl >= dry;
+    if (T < Te) {
+      c->phase[j] = brine ? SAREN_PHASE_FROZEN : SAREN_PHASE_ABSENT;
+      c->wf[j] = brine ? liq.w : 0.0;
+    } else c->phase[j] = (dry_s.rho / rsl >= wet || brine) ? SAREN_PHASE_LIQUID : SAREN_PHASE_ABSENT;
   }
 }
 
@@ -378,10 +533,11 @@ double col_stiffness_ratio(saren_climate *c) {
   double fast = 0;
   double dfac = c->p.porosity / c->p.tortuosity;
   for (int j = 0; j < c->N; j++) {
-    const double *l = c->y + c->nv * j;
-    double D = dfac * saren_vapour_diffusivity(&c->def, l[IT], fv.pressure);
+    col_layer s;
+    col_layer_get(c, j, c->y, c->phase[j], &s);
+    double D = dfac * saren_vapour_diffusivity(&c->def, s.T, fv.pressure);
     double rd = 4.0 * D / (c->p.porosity * c->dz[j] * c->dz[j]);
-    double rk = kex_of(c, l[IT], l[IW], fv.pressure) / c->p.porosity;
+    double rk = c->eq ? 0.0 : kex_of(c, s.T, s.w, fv.pressure) / c->p.porosity; /* no exchange mode in equilibrium */
     double kt = 4.0 * c->p.conductivity / (c->p.heat_capacity * c->dz[j] * c->dz[j]);
     if (rd > fast) fast = rd;
     if (rk > fast) fast = rk;
@@ -399,6 +555,14 @@ double saren_climate_layer_depth(const saren_climate *c, int j) { return (j >= 0
 double saren_climate_layer_thickness(const saren_climate *c, int j) { return (j >= 0 && j < c->N) ? c->dz[j] : NAN; }
 int saren_climate_event_layer(const saren_climate *c) { return c->last_event_layer; }
 int saren_climate_nv(const saren_climate *c) { return c->nv; }
+int saren_climate_state_length(const saren_climate *c) { return c->n + c->N; }
+int saren_climate_equilibrium(const saren_climate *c) { return c->eq; }
+void saren_climate_layer_water(const saren_climate *c, int j, double *rho, double *w) {
+  col_layer s;
+  col_layer_get(c, j, c->y, c->phase[j], &s);
+  if (rho) *rho = s.rho;
+  if (w) *w = s.w;
+}
 const double *saren_climate_state(const saren_climate *c) { return c->y; }
 double saren_climate_contacts(const saren_climate *c) { return c->n_c; }
 double saren_climate_rho_eq(const saren_climate *c, int j) { return col_rho_eq(c, j, c->y); }
@@ -411,8 +575,9 @@ double saren_climate_kex(const saren_climate *c, int j) {
 }
 
 static double layer_rh(const saren_climate *c, int j) {
-  const double *l = c->y + c->nv * j;
-  return l[IR] / rho_sat_ice(l[IT]);
+  col_layer s;
+  col_layer_get(c, j, c->y, c->phase[j], &s);
+  return s.rho / rho_sat_ice(s.T);
 }
 
 static double interp_field(const saren_climate *c, double z, int what) {
@@ -431,7 +596,7 @@ static double interp_field(const saren_climate *c, double z, int what) {
   switch (what) {
   case 0: a = c->y[nv * j0 + IT]; b = c->y[nv * j1 + IT]; break;
   case 1: a = layer_rh(c, j0); b = layer_rh(c, j1); break;
-  default: a = c->y[nv * j0 + IW] / c->w_per_v; b = c->y[nv * j1 + IW] / c->w_per_v; break;
+  default: a = layer_w(c, c->y, j0) / c->w_per_v; b = layer_w(c, c->y, j1) / c->w_per_v; break;
   }
   return (1 - f) * a + f * b;
 }
@@ -458,10 +623,11 @@ double saren_climate_surface_temperature(const saren_climate *c) {
 
 void saren_climate_profiles(const saren_climate *c, double *T, double *rh, double *V, signed char *ph) {
   for (int j = 0; j < c->N; j++) {
-    const double *l = c->y + c->nv * j;
-    if (T) T[j] = l[IT];
-    if (rh) rh[j] = layer_rh(c, j);
-    if (V) V[j] = l[IW] > 0 ? l[IW] / c->w_per_v : 0.0;
+    col_layer s;
+    col_layer_get(c, j, c->y, c->phase[j], &s);
+    if (T) T[j] = s.T;
+    if (rh) rh[j] = s.rho / rho_sat_ice(s.T);
+    if (V) V[j] = s.w > 0 ? s.w / c->w_per_v : 0.0;
     if (ph) ph[j] = c->phase[j];
   }
 }
@@ -470,7 +636,7 @@ double saren_climate_total_water(const saren_climate *c) {
   double s = 0;
   for (int j = 0; j < c->N; j++) {
     const double *l = c->y + c->nv * j;
-    s += (c->p.porosity * l[IR] + l[IW]) * c->dz[j];
+    s += (c->eq ? l[IM] : c->p.porosity * l[IR] + l[IW]) * c->dz[j];
   }
   return s;
 }
@@ -483,7 +649,8 @@ int saren_climate_nroots(const saren_climate *c) { return c->nroots; }
 void saren_climate_roots(saren_climate *c, double t, const double *y, double *g) { col_roots(c, t, y, g); }
 
 void saren_climate_put_state(saren_climate *c, double t, const double *y) {
-  memcpy(c->y, y, sizeof(double) * (size_t)c->n);
+  memmove(c->y, y, sizeof(double) * (size_t)c->n);
+  c->force_cached = 0;
   c->t = t;
   c->need_reinit = 1;
 }
@@ -493,6 +660,7 @@ const char *saren_bridge_phase_name(int phase) {
   case SAREN_PHASE_ABSENT: return "absent";
   case SAREN_PHASE_LIQUID: return "liquid";
   case SAREN_PHASE_FROZEN: return "frozen";
+  case SAREN_PHASE_RESIDUE: return "residue";
   default: return "unknown";
   }
 }

@@ -48,6 +48,7 @@ saren_climate_def saren_default_climate_def(void) {
   d.diff_t_ref = 200.0;
   d.diff_p_ref = 600.0;
   d.diff_t_exp = 1.81;      /* parameters.md */
+  d.exchange = SAREN_EXCHANGE_EQUILIBRIUM; /* docs/climate-numerics.md: same V and event Ls as kinetic, far fewer steps */
   d.exchange_factor = 1.0;
   d.a_min = 0.5e-6;         /* roughness scale, design §1 (0.5 µm cap) */
   d.capillary_freeze = SAREN_T_MELT;
@@ -75,8 +76,8 @@ static saren_status cv_fail(saren_climate *c, saren_error *err, const char *call
       int ib = 0;
       for (int i = 0; i < c->n; i++)
         if (fabs(e[i] * w[i]) > best) { best = fabs(e[i] * w[i]); ib = i; }
-      static const char *var[] = {"T", "rho", "w", "T_flat"};
-      snprintf(where, sizeof where, " [largest local error: %s in layer %d at %.4g m]", var[ib % c->nv], ib / c->nv,
+      static const char *kin[] = {"T", "rho", "w", "T_flat"}, *eqv[] = {"T", "m (total water)", "T_flat"};
+      snprintf(where, sizeof where, " [largest local error: %s in layer %d at %.4g m]", (c->eq ? eqv : kin)[ib % c->nv], ib / c->nv,
                c->zc[ib / c->nv]);
     }
     if (ele) N_VDestroy(ele);
@@ -143,14 +144,16 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
   c->cons = N_VNew_Serial(n, c->sunctx);
   if (!c->yv || !c->atolv || !c->cons) return saren_fail(err, SAREN_ENOMEM, "climate: N_VNew_Serial(%d) failed", n);
   double *y = N_VGetArrayPointer(c->yv), *a = N_VGetArrayPointer(c->atolv), *k = N_VGetArrayPointer(c->cons);
-  /* absolute tolerances: atol times the scales 100 K, rho_sat,ice(210 K), w(V = 1e-18 m^3) */
+  /* absolute tolerances: atol times the scales 100 K, rho_sat,ice(210 K), w(V = 1e-18 m^3);
+   * equilibrium exchange: m = phi rho + w on the vapour scale phi rho_sat,ice(210 K) */
   double sT = 100.0, sR = saren_vapour_density(saren_psat_ice(210.0), 210.0), sW = 1e-18 * c->w_per_v;
   for (int j = 0; j < c->N; j++) {
     for (int m = 0; m < c->nv; m++) {
       int i = c->nv * j + m;
       y[i] = c->y[i];
-      a[i] = c->def.atol * (m == IR ? sR : m == IW ? sW : sT);
-      k[i] = (m == IW) ? 1.0 : 0.0;
+      if (c->eq) a[i] = c->def.atol * (m == IM ? c->p.porosity * sR : sT);
+      else a[i] = c->def.atol * (m == IR ? sR : m == IW ? sW : sT);
+      k[i] = (!c->eq && m == IW) ? 1.0 : 0.0;
     }
   }
   int any_cons = set_constraint_mask(c);
@@ -216,6 +219,7 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   else if (p->mode == SAREN_BRIDGE_CAPILLARY && !(p->capillary_rh > 0 && p->capillary_rh < 1))
     bad = "capillary mode needs 0 < capillary_rh < 1";
   else if (!(def->v_init >= 0)) bad = "v_init must be >= 0";
+  else if (def->exchange != SAREN_EXCHANGE_EQUILIBRIUM && def->exchange != SAREN_EXCHANGE_KINETIC) bad = "unknown exchange model";
   else if (!isfinite(def->t_init) || def->t_init <= 0) bad = "initial temperature must be a positive number";
   if (bad) { saren_fail(err, SAREN_EINVAL, "climate: %s", bad); return NULL; }
 
@@ -227,7 +231,9 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->fctx = ctx;
   c->N = def->layers;
   c->p.flat_column = p->flat_column && p->heat_mode == COL_HEAT_BALANCE && p->terrain_view > 0;
-  c->nv = c->p.flat_column ? 4 : 3;
+  c->eq = def->exchange == SAREN_EXCHANGE_EQUILIBRIUM;
+  c->nv = (c->eq ? 2 : 3) + (c->p.flat_column ? 1 : 0);
+  c->iF = c->p.flat_column ? c->nv - 1 : 0;
   c->n = c->N * c->nv;
   c->nroots = 2 * c->N + 2;
   c->last_event_layer = -1;
@@ -235,15 +241,17 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->zc = calloc((size_t)N, sizeof(double));
   c->dz = calloc((size_t)N, sizeof(double));
   c->h = calloc((size_t)N, sizeof(double));
-  c->y = calloc((size_t)c->n + 1, sizeof(double));
+  c->y = calloc((size_t)(c->n + N) + 1, sizeof(double)); /* unknowns, then frozen water per layer */
+  c->lay = calloc((size_t)N, sizeof(col_layer));
   c->ytmp = calloc((size_t)c->n + 1, sizeof(double));
   c->phase = calloc((size_t)N, 1);
   c->rootsfound = calloc((size_t)c->nroots + 1, sizeof(int));
-  if (!c->zc || !c->dz || !c->h || !c->y || !c->ytmp || !c->phase || !c->rootsfound) {
+  if (!c->zc || !c->dz || !c->h || !c->y || !c->lay || !c->ytmp || !c->phase || !c->rootsfound) {
     saren_fail(err, SAREN_ENOMEM, "climate: out of memory");
     saren_climate_destroy(c);
     return NULL;
   }
+  c->wf = c->y + c->n;
   if (col_setup_grid(c, err) != SAREN_OK) { saren_climate_destroy(c); return NULL; }
   c->R_grain = 0.5 * p->grain_diameter;
   c->n_c = saren_contacts_per_volume(p->porosity, p->grain_diameter, def->coordination);
@@ -256,6 +264,7 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   else
     c->w_eps = saren_kelvin_volume(p->capillary_rh, c->R_grain, 250.0, def->surface_tension) * c->w_per_v;
   if (!(c->w_eps > 0)) c->w_eps = 1e-21 * c->w_per_v;
+  c->b_salt = p->mode == SAREN_BRIDGE_SALT ? p->ions * p->n_s * SAREN_M_WATER * c->n_c : 0.0;
   c->c_top = 2.0 * p->conductivity / c->dz[0];
   c->t = def->t_start;
 
@@ -267,10 +276,15 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
     double *l = c->y + c->nv * j;
     l[IT] = def->t_init;
     double rs = saren_vapour_density(saren_psat_ice(def->t_init), def->t_init);
-    l[IR] = fv.rho_atm < rs ? fv.rho_atm : rs;
-    if (!(l[IR] >= 0)) l[IR] = 0;
-    l[IW] = def->v_init * c->w_per_v;
-    if (c->nv > 3) l[IF] = def->t_init;
+    double rho = fv.rho_atm < rs ? fv.rho_atm : rs;
+    if (!(rho >= 0)) rho = 0;
+    double w = def->v_init * c->w_per_v;
+    if (c->eq) l[IM] = p->porosity * rho + w;
+    else {
+      l[IR] = rho;
+      l[IW] = w;
+    }
+    if (c->iF) l[c->iF] = def->t_init;
   }
   col_initial_phases(c);
   if (cv_setup(c, err) != SAREN_OK) { saren_climate_destroy(c); return NULL; }
@@ -287,6 +301,7 @@ void saren_climate_destroy(saren_climate *c) {
   free(c->dz);
   free(c->h);
   free(c->y);
+  free(c->lay);
   free(c->ytmp);
   free(c->phase);
   free(c->rootsfound);
@@ -299,16 +314,22 @@ void saren_climate_destroy(saren_climate *c) {
  * ABSENT layers, where the residue law keeps w = 0 attracting by itself, was tried:
  * 2.3x more steps at Palikir; docs/climate-numerics.md.) Outputs are clamped at 0. */
 static int set_constraint_mask(saren_climate *c) {
+  if (c->eq) return 0; /* the split keeps w >= 0 (RESIDUE ends at its w = 0 root) */
   double *k = N_VGetArrayPointer(c->cons);
   for (int j = 0; j < c->N; j++) k[c->nv * j + IW] = 1.0;
   return 1;
 }
 
+static void clamp_w(saren_climate *c) {
+  if (c->eq) return;
+  for (int j = 0; j < c->N; j++)
+    if (c->y[c->nv * j + IW] < 0) c->y[c->nv * j + IW] = 0;
+}
+
 static saren_status reinit(saren_climate *c, saren_error *err) {
   accumulate(c);
   /* interpolated output may undershoot the constraint w >= 0 by rounding */
-  for (int j = 0; j < c->N; j++)
-    if (c->y[c->nv * j + IW] < 0) c->y[c->nv * j + IW] = 0;
+  clamp_w(c);
   memcpy(N_VGetArrayPointer(c->yv), c->y, sizeof(double) * (size_t)c->n);
   int any = set_constraint_mask(c);
   if (!c->cons_off) CV_CHECK(CVodeSetConstraints(c->cv, any ? c->cons : NULL));
@@ -361,8 +382,7 @@ saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, doub
     }
     memcpy(c->y, N_VGetArrayPointer(c->yv), sizeof(double) * (size_t)c->n);
     /* the interpolated output may undershoot w >= 0 by rounding (CVODE's constraint holds at its steps) */
-    for (int j = 0; j < c->N; j++)
-      if (c->y[c->nv * j + IW] < 0) c->y[c->nv * j + IW] = 0;
+    clamp_w(c);
     c->t = tret;
     if (t_event) *t_event = tret;
     if (flag != CV_ROOT_RETURN) return SAREN_OK;
@@ -414,7 +434,8 @@ saren_status saren_climate_set_volume_threshold(saren_climate *c, double depth, 
 
 saren_status saren_climate_set_state(saren_climate *c, const double *y, const signed char *phase, saren_error *err) {
   (void)err;
-  memcpy(c->y, y, sizeof(double) * (size_t)c->n);
+  memmove(c->y, y, sizeof(double) * (size_t)(c->n + c->N));
+  c->force_cached = 0; /* the forcing may have changed with the state (tests) */
   if (phase) memcpy(c->phase, phase, (size_t)c->N);
   else col_initial_phases(c);
   c->need_reinit = 1;

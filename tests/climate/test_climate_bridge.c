@@ -1,10 +1,12 @@
 /* The evaporation coupling against closed forms (issue 3 §4), on a thin column
  * held at constant temperature (or a prescribed skin temperature) under a
  * prescribed atmosphere. Salt: Mg(ClO4)2 numbers of climate/palikir.ini.
- * The exchange is slowed (exchange_factor 1e-4) so that diffusion keeps the
- * pore vapour at the atmosphere's: then the closed forms of a single bridge hold.
+ * Parts 1-4b run for both exchange models (include/saren/climate.h): kinetic,
+ * where the exchange is slowed (exchange_factor 1e-4) so that diffusion keeps the
+ * pore vapour at the atmosphere's and the closed forms of a single bridge hold,
+ * and equilibrium (the default), where the bridge follows its pore at once.
  *  1. RH 0.7 > DRH at 250 K: w relaxes to the ideal-solution equilibrium
- *     n_w = i n_s a/(1 − a), with the analytic rate 1/τ = k_ex ρ_sat,liq da_w/dw.
+ *     n_w = i n_s a/(1 − a), with (kinetic) the analytic rate 1/τ = k_ex ρ_sat,liq da_w/dw.
  *  2. RH 0.05 < ERH: efflorescence, the bridge dries to zero and w stays >= 0.
  *  3. A slow RH ramp up and down: deliquescence when the pore RH reaches DRH(T),
  *     efflorescence when the brine's activity falls to ERH, at the ramp's analytic
@@ -12,11 +14,12 @@
  *  4. Below the eutectic the water content does not change (even when the air
  *     changes); above it the exchange resumes.
  *  4b. The volume-threshold event of the coupling API fires where V crosses it.
- *  5. Closed column over 30 sols of diurnal temperature cycles (220-250 K) with
+ *  5. Closed column under diurnal temperature cycles (220-250 K) with
  *     efflorescence and re-deliquescence (warm top layers dry, cold ones take the
- *     water): total water conserved within a bound set by the tolerances. (A full
- *     year of this closed, strongly buffered column costs ~2.4e6 steps: see
- *     docs/climate-numerics.md; 30 sols keep the test under a few seconds.) */
+ *     water): total water conserved within a bound set by the tolerances, over a
+ *     full Mars year with equilibrium exchange and over 30 sols with kinetic
+ *     exchange (a kinetic year of this closed, strongly buffered column costs
+ *     ~2.4e6 steps: docs/climate-numerics.md). */
 #include <stdlib.h>
 #include <string.h>
 
@@ -38,8 +41,11 @@ static double freeze_ts(double t) {
   return 250;
 }
 
+static int g_exchange = SAREN_EXCHANGE_KINETIC;
+
 static saren_climate_def thin_def(void) {
   saren_climate_def d = saren_default_climate_def();
+  d.exchange = g_exchange;
   d.layers = 3;
   d.dz_top = 1e-3;
   d.depth = 3e-3;
@@ -50,10 +56,22 @@ static saren_climate_def thin_def(void) {
   return d;
 }
 
-static double layer_w(const saren_climate *c, int j) { return saren_climate_state(c)[saren_climate_nv(c) * j + 2]; }
-static double layer_rho(const saren_climate *c, int j) { return saren_climate_state(c)[saren_climate_nv(c) * j + 1]; }
+static double layer_w(const saren_climate *c, int j) {
+  double w;
+  saren_climate_layer_water(c, j, NULL, &w);
+  return w;
+}
+static double layer_rho(const saren_climate *c, int j) {
+  double rho;
+  saren_climate_layer_water(c, j, &rho, NULL);
+  return rho;
+}
 
-int main(void) {
+/* parts 1-4b with the exchange model g_exchange */
+static void bridge_cases(void) {
+  const int kinetic = g_exchange == SAREN_EXCHANGE_KINETIC;
+  const char *mode = kinetic ? "kinetic" : "equilibrium";
+  printf("---- %s exchange ----\n", mode);
   saren_error err = {0};
   const double T = 250;
   const double ions = 3, n_s = 2e-14, erh = 0.19;
@@ -67,7 +85,7 @@ int main(void) {
   d.t_init = T;
   saren_climate *c = saren_climate_create_custom(&p, &d, fix_force, &f, &err);
   CHECK(c != NULL, "thin column created (%s)", err.msg);
-  if (!c) return check_done();
+  if (!c) return;
   signed char ph[8];
   saren_climate_profiles(c, NULL, NULL, NULL, ph);
   CHECK(ph[0] == SAREN_PHASE_LIQUID, "RH 0.7 above DRH(250 K) = %.3f: liquid from the start", drh250);
@@ -86,7 +104,7 @@ int main(void) {
   CHECK_REL(ww[NS - 1], wstar, 1e-6, "w relaxes to the ideal-solution equilibrium i n_s a/(1-a) (kg m^-3)");
   CHECK(fabs(a / 0.7 - 1) < 1e-3, "pore vapour held at the atmosphere's (a_w = %.5f)", a);
   double dadw = ions * n_s / ((nw + ions * n_s) * (nw + ions * n_s)) / (SAREN_M_WATER * nc);
-  double tau = 1.0 / (saren_climate_kex(c, 0) * rsl * dadw);
+  double tau = kinetic ? 1.0 / (saren_climate_kex(c, 0) * rsl * dadw) : 0.0;
   /* measured rate between deficits of 1e-2 and 1e-4 */
   int i1 = -1, i2 = -1;
   for (int i = 0; i < NS; i++) {
@@ -95,7 +113,13 @@ int main(void) {
     if (i2 < 0 && def < 1e-4) i2 = i;
   }
   CHECK(i1 >= 0 && i2 > i1, "deficits 1e-2 and 1e-4 reached (%d, %d)", i1, i2);
-  if (i1 >= 0 && i2 > i1) {
+  if (!kinetic) {
+    /* the bridge is at the pore's equilibrium at every output: its own a_w is the pore's */
+    double rho_b, w_b;
+    saren_climate_layer_water(c, 0, &rho_b, &w_b);
+    double nwb = w_b / (SAREN_M_WATER * nc), awb = nwb / (nwb + ions * n_s);
+    CHECK(fabs(awb - rho_b / rsl) < 1e-9, "equilibrium: bridge a_w %.9f equals the pore's RH %.9f", awb, rho_b / rsl);
+  } else if (i1 >= 0 && i2 > i1) {
     double rate = log(((wstar - ww[i1]) / (wstar - ww[i2]))) / (tt[i2] - tt[i1]);
     CHECK(fabs(rate * tau - 1) < 0.02, "relaxation rate %.5g 1/s against the analytic 1/tau = %.5g 1/s (tau = %.3f s, 2 %%)", rate, 1 / tau, tau);
   }
@@ -175,9 +199,14 @@ int main(void) {
     if (!changed_air && saren_climate_time(c) >= 8000) {
       /* the pore air dries to a tenth while the bridge is frozen */
       saren_climate_profiles(c, NULL, NULL, NULL, ph);
-      double y[16];
-      memcpy(y, saren_climate_state(c), sizeof(double) * 3 * (size_t)saren_climate_nv(c));
-      for (int j = 0; j < 3; j++) y[saren_climate_nv(c) * j + 1] *= 0.1;
+      double y[64];
+      int ns = saren_climate_state_length(c), nv = saren_climate_nv(c);
+      CHECK(ns <= 64, "state fits (%d)", ns);
+      memcpy(y, saren_climate_state(c), sizeof(double) * (size_t)ns);
+      for (int j = 0; j < 3; j++) {
+        if (kinetic) y[nv * j + 1] *= 0.1;
+        else y[nv * j + 1] -= 0.9 * p.porosity * layer_rho(c, j); /* m = phi rho + w */
+      }
       saren_climate_set_state(c, y, ph, &err);
       changed_air = 1;
     }
@@ -209,37 +238,53 @@ int main(void) {
     saren_climate_destroy(ct);
   }
 
-  /* ---- 5. closed column over a Mars year: conservation ---- */
-  p = fix_params(COL_HEAT_SURFACE_T, COL_VAPOUR_CLOSED);
+}
+
+/* part 5: closed column, total water over `sols` sols with the exchange model `exchange` */
+static void closed_column(int exchange, int sols) {
+  saren_error err = {0};
+  col_params p = fix_params(COL_HEAT_SURFACE_T, COL_VAPOUR_CLOSED);
   p.latent_heat = 1;
-  f = fix_default_forcing();
+  fix_forcing f = fix_default_forcing();
   f.t_surf_mean = 235;
   f.t_surf_amp = 15;
   f.t_ref = 235;
   f.rh_const = 0.6;
-  d = saren_default_climate_def();
+  saren_climate_def d = saren_default_climate_def();
+  d.exchange = exchange;
   d.layers = 16;
   d.t_init = 235;
   d.v_init = 1e-18;
   d.rtol = 1e-6;
   d.atol = 1e-6;
-  c = saren_climate_create_custom(&p, &d, fix_force, &f, &err);
-  CHECK(c != NULL, "closed column created (%s)", err.msg);
+  saren_climate *c = saren_climate_create_custom(&p, &d, fix_force, &f, &err);
+  const char *mode = exchange == SAREN_EXCHANGE_KINETIC ? "kinetic" : "equilibrium";
+  CHECK(c != NULL, "%s closed column created (%s)", mode, err.msg);
   if (c) {
     double W0 = saren_climate_total_water(c), dev = 0;
-    for (int s = 1; s <= 30; s++) {
-      if (saren_climate_advance(c, s * SAREN_MARS_SOL_S, &err) != SAREN_OK) { CHECK(0, "closed year: %s", err.msg); break; }
+    for (int s = 1; s <= sols; s++) {
+      if (saren_climate_advance(c, s * SAREN_MARS_SOL_S, &err) != SAREN_OK) { CHECK(0, "closed column: %s", err.msg); break; }
       double dW = fabs(saren_climate_total_water(c) - W0);
       if (dW > dev) dev = dW;
     }
-    st = saren_climate_get_stats(c);
-    printf("closed column, 30 sols: %ld steps, %ld RHS, %ld Jacobians, %ld error-test fails, %ld phase switches\n", st.steps,
-           st.rhs_evals, st.jac_evals, st.err_test_fails, st.phase_switches);
-    CHECK(st.phase_switches > 10, "the run has phase switches (%ld)", st.phase_switches);
+    saren_climate_stats st = saren_climate_get_stats(c);
+    printf("%s closed column, %d sols: %ld steps, %ld RHS, %ld Jacobians, %ld error-test fails, %ld phase switches\n", mode, sols,
+           st.steps, st.rhs_evals, st.jac_evals, st.err_test_fails, st.phase_switches);
+    CHECK(st.phase_switches > 10, "%s: the run has phase switches (%ld)", mode, st.phase_switches);
     /* bound: rtol per step, summed in quadrature over the steps */
     double bound = d.rtol * sqrt((double)st.steps) * W0;
-    CHECK(dev <= bound, "total water conserved: max |W - W0| = %.3g of W0 = %.4g kg m^-2 (bound rtol sqrt(steps) W0 = %.3g)", dev, W0, bound);
+    CHECK(dev <= bound, "%s, %d sols: total water conserved: max |W - W0| = %.3g of W0 = %.4g kg m^-2 (bound rtol sqrt(steps) W0 = %.3g)",
+          mode, sols, dev, W0, bound);
     saren_climate_destroy(c);
   }
+}
+
+int main(void) {
+  g_exchange = SAREN_EXCHANGE_KINETIC;
+  bridge_cases();
+  g_exchange = SAREN_EXCHANGE_EQUILIBRIUM;
+  bridge_cases();
+  closed_column(SAREN_EXCHANGE_EQUILIBRIUM, 669); /* a Mars year is 668.59 sols */
+  closed_column(SAREN_EXCHANGE_KINETIC, 30);
   return check_done();
 }

@@ -102,8 +102,9 @@ int main(void) {
       double V = saren_climate_volume_at_depth(c, 0.0005);
       /* ideal solution at a_w = 0.99: n_w = 3 n_s 99 */
       /* the pore is capped at ice saturation (RH_liq = p_ice/p_liq ~ 0.99 at 272 K) */
-      const double *y = saren_climate_state(c);
-      double aw = y[1] / saren_vapour_density(saren_psat_liquid(272), 272);
+      double rho0, w0;
+      saren_climate_layer_water(c, 0, &rho0, &w0);
+      double aw = rho0 / saren_vapour_density(saren_psat_liquid(272), 272);
       double Vex = 3 * 2e-14 * aw / (1 - aw) * SAREN_M_WATER / SAREN_RHO_WATER;
       CHECK(fabs(V / Vex - 1) < 0.02, "dilute bridge at the ideal-solution equilibrium of the pore (V %.4g, a_w %.4f gives %.4g)", V, aw, Vex);
       report("c. near saturation", c);

@@ -13,8 +13,10 @@ int main(void) {
   d.atol = 1e-8;
   d.t_init = 200;
   d.max_step = 0;
-  /* steady linear profile */
+  /* steady linear profile: the bound (1e-4 of the 0.5 K difference) is below rtol T at
+   * rtol 1e-6, so this part runs at rtol 1e-8 */
   {
+    d.rtol = 1e-8;
     col_params p = fix_params(COL_HEAT_SURFACE_T, COL_VAPOUR_CLOSED);
     fix_forcing f = fix_default_forcing();
     f.t_surf_mean = 200;
@@ -39,6 +41,7 @@ int main(void) {
   }
   /* periodic skin temperature */
   {
+    d.rtol = 1e-6;
     d.geothermal_flux = 0;
     col_params p = fix_params(COL_HEAT_SURFACE_T, COL_VAPOUR_CLOSED);
     fix_forcing f = fix_default_forcing();
