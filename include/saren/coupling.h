@@ -40,6 +40,9 @@ typedef struct saren_vsource {
   saren_status (*advance)(void *self, double t_stop, double v_lo, double v_hi, saren_vstate *st, saren_error *err);
   /* State at the current time, without advancing. */
   saren_status (*query)(void *self, saren_vstate *st, saren_error *err);
+  /* V [m^3] at n depths [m] below the free surface at the current time (DEM mode:
+   * each grain's V at its depth). NULL: the source knows V at the sensitive depth only. */
+  saren_status (*profile)(void *self, int n, const double *depth, double *v, saren_error *err);
   void (*destroy)(void *self);
   double t_start, t_end;          /* available time range [s] */
   char time_units[128];           /* CF units of t ("seconds since ...") */
@@ -54,12 +57,17 @@ typedef struct saren_vsource {
 typedef double (*saren_vfunc)(double t, void *ctx);
 saren_status saren_vsource_func(saren_vsource *src, saren_vfunc v, saren_vfunc ls, saren_vfunc humid, void *ctx,
                                 double t_start, double t_end, double dt_sample, double tol_t, saren_error *err);
+/* Give a prescribed source a depth profile V(t, z) [m^3] (z [m] below the free
+ * surface; the same ctx); v(t) stays the V at the sensitive depth. */
+typedef double (*saren_vzfunc)(double t, double z, void *ctx);
+void saren_vsource_func_set_profile(saren_vsource *src, saren_vzfunc vz);
 
 /* A source read from a `saren climate` NetCDF output: time(time) [s],
  * ls(time) [deg], depth(depth) [m], <v_var>(time, depth) [m^3] and, if
  * present, <rh_var>(time, depth) (fraction 0..1, depth index 0 = surface).
  * V at `depth` is linear in depth between layers and linear in time between
- * records (so crossings are exact for that interpolant). A sol is humid when
+ * records (so crossings are exact for that interpolant); the profile (any depth)
+ * is interpolated the same way, constant above the first and below the last depth. A sol is humid when
  * its maximum surface RH is >= rh_min; humid sols count in full. */
 saren_status saren_vsource_file(saren_vsource *src, const char *path, const char *v_var, const char *rh_var,
                                 double depth, double rh_min, saren_error *err);

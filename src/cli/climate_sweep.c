@@ -176,39 +176,66 @@ static void line(const char *method, double rtol, const year_record *r, const ye
   fflush(stdout);
 }
 
-int climate_sweep(const cli_args *a, climate_opts *o) {
-  saren_error err = {0};
-  gsl_set_error_handler_off();
-  const double sol = SAREN_MARS_SOL_S, span = o->bench_sols * sol, dt = o->output_interval;
-  /* start state: a sol-mean year, then 10 diurnal sols */
+/* Start state of the sweep for an exchange model: a sol-mean year, then 10 diurnal
+ * sols (malloc'ed state and phases; returns 1 with err set on failure). */
+static int start_state(const climate_opts *o, int exchange, double **yo, signed char **pho, int *no, int *No,
+                       double *t0, double *ls0, saren_error *err) {
+  const double sol = SAREN_MARS_SOL_S;
   saren_climate_def d0 = o->def;
+  d0.exchange = exchange;
   d0.forcing = SAREN_FORCING_SOL_MEAN;
-  saren_climate *c = saren_climate_create(&o->site, &d0, &err);
-  if (!c || saren_climate_advance(c, SAREN_MARS_YEAR_S, &err) != SAREN_OK) {
+  saren_climate *c = saren_climate_create(&o->site, &d0, err);
+  if (!c || saren_climate_advance(c, SAREN_MARS_YEAR_S, err) != SAREN_OK) {
     saren_climate_destroy(c);
-    return cli_error(a, err.msg);
+    return 1;
   }
   int n = saren_climate_state_length(c), N = saren_climate_layers(c);
   double *y = malloc(sizeof(double) * (size_t)n);
   signed char *ph = malloc((size_t)N);
+  if (!y || !ph) {
+    free(y);
+    free(ph);
+    saren_climate_destroy(c);
+    saren_fail(err, SAREN_ENOMEM, "sweep: out of memory");
+    return 1;
+  }
   memcpy(y, saren_climate_state(c), sizeof(double) * (size_t)n);
   saren_climate_profiles(c, NULL, NULL, NULL, ph);
   saren_climate_destroy(c);
   saren_climate_def dd = o->def;
+  dd.exchange = exchange;
   dd.forcing = SAREN_FORCING_DIURNAL;
   dd.t_start = SAREN_MARS_YEAR_S;
-  c = saren_climate_create(&o->site, &dd, &err);
-  if (!c || saren_climate_set_state(c, y, ph, &err) || saren_climate_advance(c, SAREN_MARS_YEAR_S + 10 * sol, &err)) {
+  c = saren_climate_create(&o->site, &dd, err);
+  if (!c || saren_climate_set_state(c, y, ph, err) || saren_climate_advance(c, SAREN_MARS_YEAR_S + 10 * sol, err)) {
     saren_climate_destroy(c);
     free(y);
     free(ph);
-    return cli_error(a, err.msg);
+    return 1;
   }
   memcpy(y, saren_climate_state(c), sizeof(double) * (size_t)n);
   saren_climate_profiles(c, NULL, NULL, NULL, ph);
-  double t0 = saren_climate_time(c), ls0 = saren_climate_ls(c);
+  *t0 = saren_climate_time(c);
+  *ls0 = saren_climate_ls(c);
   saren_climate_destroy(c);
+  *yo = y;
+  *pho = ph;
+  *no = n;
+  *No = N;
+  return 0;
+}
 
+int climate_sweep(const cli_args *a, climate_opts *o) {
+  saren_error err = {0};
+  gsl_set_error_handler_off();
+  const double sol = SAREN_MARS_SOL_S, span = o->bench_sols * sol, dt = o->output_interval;
+  int n, N;
+  double *y = NULL, t0, ls0;
+  signed char *ph = NULL;
+  if (start_state(o, o->def.exchange, &y, &ph, &n, &N, &t0, &ls0, &err)) return cli_error(a, err.msg);
+  saren_climate_def dd = o->def;
+  dd.forcing = SAREN_FORCING_DIURNAL;
+  dd.t_start = SAREN_MARS_YEAR_S;
   printf("sweep: site %s (%s), %d layers, %d sols from Ls %.1f, samples every %.0f s, reference CVODE band rtol %g\n",
          o->site.name, a->config, o->def.layers, o->bench_sols, ls0, dt, o->bench_ref_rtol);
   year_record ref;
@@ -250,6 +277,30 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
     if (climate_run_span(&o->site, &dk, t0, y, ph, dt, span, &r, &err)) { printf("cvode-dense %g: %s\n", rd[k], err.msg); continue; }
     line("cvode-dense", rd[k], &r, &ref, span, NULL);
     year_record_free(&r);
+  }
+  {
+    /* the other exchange model, from its own start state, at the reference tolerance:
+     * the difference of the two models (not a numerical error) */
+    int other = o->def.exchange == SAREN_EXCHANGE_KINETIC ? SAREN_EXCHANGE_EQUILIBRIUM : SAREN_EXCHANGE_KINETIC;
+    const char *oname = other == SAREN_EXCHANGE_KINETIC ? "kinetic" : "equilibrium";
+    double *y2 = NULL, t2, l2;
+    signed char *ph2 = NULL;
+    int n2, N2;
+    year_record r;
+    saren_climate_def dk = dd;
+    dk.exchange = other;
+    dk.rtol = o->bench_ref_rtol;
+    dk.atol = o->bench_ref_rtol / 10;
+    if (start_state(o, other, &y2, &ph2, &n2, &N2, &t2, &l2, &err) ||
+        climate_run_span(&o->site, &dk, t2, y2, ph2, dt, span, &r, &err))
+      printf("exchange %s: %s\n", oname, err.msg);
+    else {
+      line(other == SAREN_EXCHANGE_KINETIC ? "kinetic-exch" : "equilib-exch", dk.rtol, &r, &ref, span,
+           "(the other exchange model, from its own spin-up)");
+      year_record_free(&r);
+    }
+    free(y2);
+    free(ph2);
   }
   {
     year_record r;

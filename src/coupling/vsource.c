@@ -18,6 +18,7 @@ void saren_vsource_free(saren_vsource *src) {
 
 typedef struct func_src {
   saren_vfunc v, ls, humid;
+  saren_vzfunc vz;
   void *ctx;
   double t, dt, tol;
 } func_src;
@@ -41,6 +42,19 @@ static saren_status func_query(void *self, saren_vstate *st, saren_error *err) {
   st->humid_s = 0;
   st->crossed = 0;
   return SAREN_OK;
+}
+
+static saren_status func_profile(void *self, int n, const double *depth, double *v, saren_error *err) {
+  (void)err;
+  func_src *f = (func_src *)self;
+  for (int i = 0; i < n; i++) v[i] = f->vz(f->t, depth[i], f->ctx);
+  return SAREN_OK;
+}
+
+void saren_vsource_func_set_profile(saren_vsource *src, saren_vzfunc vz) {
+  func_src *f = (func_src *)src->self;
+  f->vz = vz;
+  src->profile = vz ? func_profile : NULL;
 }
 
 static double humid_part(const func_src *f, double a, double b) {
@@ -90,7 +104,7 @@ saren_status saren_vsource_func(saren_vsource *src, saren_vfunc v, saren_vfunc l
     return saren_fail(err, SAREN_EINVAL, "prescribed V source: need v(t), t_end > t_start, dt_sample > 0, tol_t > 0");
   func_src *f = calloc(1, sizeof *f);
   if (!f) return saren_fail(err, SAREN_ENOMEM, "prescribed V source: out of memory");
-  *f = (func_src){v, ls, humid, ctx, t_start, dt_sample, tol_t};
+  *f = (func_src){v, ls, humid, NULL, ctx, t_start, dt_sample, tol_t};
   src->self = f;
   src->advance = func_advance;
   src->query = func_query;
@@ -105,8 +119,9 @@ saren_status saren_vsource_func(saren_vsource *src, saren_vfunc v, saren_vfunc l
 /* ---- climate output file -------------------------------------------------------- */
 
 typedef struct file_src {
-  int nt;
+  int nt, nd;
   double *t, *ls, *v;        /* per record; v at the sensitive depth */
+  double *vall, *dep;        /* nt x nd: V at every depth of the file; depth [m] */
   unsigned char *humid;      /* per record: its sol is humid */
   int k;                     /* current record interval: t[k] <= cur < t[k+1] (k = nt-1 at the end) */
   double cur;
@@ -115,7 +130,7 @@ typedef struct file_src {
 static void file_destroy(void *self) {
   file_src *f = (file_src *)self;
   if (!f) return;
-  free(f->t); free(f->ls); free(f->v); free(f->humid);
+  free(f->t); free(f->ls); free(f->v); free(f->humid); free(f->vall); free(f->dep);
   free(f);
 }
 
@@ -141,6 +156,32 @@ static saren_status file_query(void *self, saren_vstate *st, saren_error *err) {
   file_at(f, f->cur, f->k, &st->v, &st->ls);
   st->humid_s = 0;
   st->crossed = 0;
+  return SAREN_OK;
+}
+
+/* linear in depth between the file's depths (constant beyond them), linear in time */
+static double file_v_at(const file_src *f, int k, double wt, double z) {
+  int j0 = 0, j1 = 0;
+  double w = 0;
+  if (f->nd > 1 && z > f->dep[0]) {
+    while (j0 + 2 < f->nd && z > f->dep[j0 + 1]) j0++;
+    j1 = j0 + 1;
+    w = (z - f->dep[j0]) / (f->dep[j1] - f->dep[j0]);
+    if (w > 1) w = 1;
+  }
+  const double *a = f->vall + (size_t)k * (size_t)f->nd;
+  double va = a[j0] + w * (a[j1] - a[j0]);
+  if (wt <= 0 || k >= f->nt - 1) return va;
+  const double *b = a + f->nd;
+  double vb = b[j0] + w * (b[j1] - b[j0]);
+  return va + wt * (vb - va);
+}
+
+static saren_status file_profile(void *self, int n, const double *depth, double *v, saren_error *err) {
+  (void)err;
+  file_src *f = (file_src *)self;
+  double wt = f->k < f->nt - 1 ? (f->cur - f->t[f->k]) / (f->t[f->k + 1] - f->t[f->k]) : 0.0;
+  for (int i = 0; i < n; i++) v[i] = file_v_at(f, f->k, wt, depth[i]);
   return SAREN_OK;
 }
 
@@ -259,6 +300,12 @@ saren_status saren_vsource_file(saren_vsource *src, const char *path, const char
       goto done;
     }
   }
+  for (size_t i = 0; i < nt * nd; i++)
+    if (!isfinite(V[i]) || V[i] < 0) {
+      st = saren_fail(err, SAREN_EIO, "%s: %s at record %zu, depth %g m is %g (must be finite and >= 0)", path, v_var,
+                      i / nd, dep[i % nd], V[i]);
+      goto done;
+    }
   if (RH) {
     /* per-sol maximum of the surface RH (depth index 0); sols on the model axis */
     long s0 = (long)floor(t[0] / SAREN_MARS_SOL_S + 1e-9), s1 = (long)floor(t[nt - 1] / SAREN_MARS_SOL_S + 1e-9);
@@ -271,11 +318,16 @@ saren_status saren_vsource_file(saren_vsource *src, const char *path, const char
     for (size_t i = 0; i < nt; i++) f->humid[i] = solmax[(long)floor(t[i] / SAREN_MARS_SOL_S + 1e-9) - s0] >= rh_min;
   }
   f->nt = (int)nt;
+  f->nd = (int)nd;
+  f->vall = V;
+  f->dep = dep;
+  V = dep = NULL;
   f->cur = t[0];
   src->self = f;
   f = NULL;
   src->advance = file_advance;
   src->query = file_query;
+  src->profile = file_profile;
   src->destroy = file_destroy;
   src->t_start = t[0];
   src->t_end = t[nt - 1];

@@ -38,6 +38,13 @@ static saren_status clim_query(void *self, saren_vstate *st, saren_error *err) {
   return SAREN_OK;
 }
 
+static saren_status clim_profile(void *self, int n, const double *depth, double *v, saren_error *err) {
+  (void)err;
+  clim_src *b = self;
+  for (int i = 0; i < n; i++) v[i] = saren_climate_volume_at_depth(b->c, depth[i]);
+  return SAREN_OK;
+}
+
 /* fold the surface RH at the current time into the sol maxima */
 static void sample_rh(clim_src *b) {
   double t = saren_climate_time(b->c), rh = saren_climate_rh_at_depth(b->c, 0.0);
@@ -104,6 +111,7 @@ saren_status saren_vsource_climate(saren_vsource *src, saren_climate *c, double 
   src->self = b;
   src->advance = clim_advance;
   src->query = clim_query;
+  src->profile = clim_profile;
   src->destroy = free;
   src->t_start = saren_climate_time(c);
   src->t_end = t_end;
