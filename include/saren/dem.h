@@ -93,9 +93,39 @@ void saren_world_remove_wall(saren_world *w, int id);
 void saren_world_set_domain(saren_world *w, double xmin, double xmax, double ymin, double ymax, double x_edge,
                             double y_edge);
 
-/* Change gravity (tilting) or bridge volume (drying) between steps. */
+/* Change gravity (tilting) between steps; wakes every grain. */
 void saren_world_set_gravity(saren_world *w, double gx, double gy);
+
+/* Liquid bridges have one of two modes.
+ *
+ * Uniform mode (the default; def.bridge_volume): every contact has the same
+ * bridge volume V [m^3] (0: dry). saren_world_set_bridge_volume changes V
+ * between steps (drying), checking it as saren_world_prepare does (V/R^3 < 1e-3
+ * for the smallest grains: SAREN_ERANGE; V < 0 or NaN: SAREN_EINVAL), and
+ * returns a world in per-grain mode to uniform mode. V = 0 removes every
+ * bridge. Wakes every grain; the neighbour cutoff follows the new rupture
+ * distance. On failure nothing changes. */
 saren_status saren_world_set_bridge_volume(saren_world *w, double V, saren_error *err);
+
+/* Per-grain mode: V[i] [m^3] is the water of grain i, one entry per grain now in
+ * the world in index order (as saren_world_grains, fixed grains included);
+ * the array is copied. A grain pair's bridge has the geometric mean
+ * V_ij = sqrt(V_i V_j) (a dry grain, V = 0, makes a dry contact: no bridge
+ * forms, an existing one is removed), ruptures at 2 S_c = (1 + phi/2) V_ij^(1/3)
+ * and pulls with the Willett force of V_ij (saren/contact.h); a grain on a
+ * wall uses V_i. Every entry is checked first (finite, >= 0, V_i/r_i^3 < 1e-3
+ * with the grain's own radius); a bad one returns SAREN_EINVAL with a message
+ * naming the grain index, its value and the reason, and leaves the world as it
+ * was (mode included). Otherwise switches to per-grain mode, wakes every grain
+ * and sets the neighbour cutoff from the largest rupture distance.
+ * Grains added later with saren_world_add_grain are dry (V = 0) until the next
+ * call; grains removed over the domain edge take their V with them (the others
+ * keep theirs under their new indices). */
+saren_status saren_world_set_grain_volumes(saren_world *w, const double *V, saren_error *err);
+
+/* Bridge volume of grain i [m^3]: its own in per-grain mode, the world's V in
+ * uniform mode; NaN if i is not a grain index. */
+double saren_world_grain_volume(const saren_world *w, int i);
 
 /* Change sleeping between steps (speed 0: off); wakes every grain. */
 void saren_world_set_sleep(saren_world *w, double speed, double time);

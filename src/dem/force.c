@@ -1,11 +1,25 @@
 /* Contact forces: one pass over the pair list, one over the walls.
  * Order per contact (fixed here, laws in saren/contact.h): geometry ->
  * bridge state (form on overlap, rupture beyond 2 S_c) -> normal -> tangential
- * -> rolling -> cohesion -> accumulate on both bodies. */
+ * -> rolling -> cohesion -> accumulate on both bodies.
+ *
+ * Bridge volume of a contact: uniform mode, the world's V; per-grain mode,
+ * V_ij = sqrt(V_i V_j) = gq_i gq_j for a pair (a dry grain makes a dry contact),
+ * rupture at 2 S_c(V_ij) = gg_i gg_j; V_i and 2 S_c(V_i) = gr_i at a wall and
+ * for a pair with V_i = V_j (so equal volumes give exactly the uniform law's
+ * numbers, not ones a rounding of sqrt(V)^2 away).
+ * The pass is written once (forces_pass) and instantiated for each mode with a
+ * constant flag, so the mode is decided once per pass, not per contact. */
 #include <math.h>
 #include <string.h>
 
 #include "world_internal.h"
+
+#if defined(__GNUC__)
+#define FORCE_INLINE inline __attribute__((always_inline))
+#else
+#define FORCE_INLINE inline
+#endif
 
 typedef struct contact_out {
   double fn_total; /* along -n on i (repulsive positive, cohesion subtracted) */
@@ -13,18 +27,30 @@ typedef struct contact_out {
   double fr;       /* rolling resistance (torque on i is +R fr) */
 } contact_out;
 
+/* Willett force with the s_min cap for bridge volume V at surface separation gap
+ * (= saren_bridge_force with V in place of b->volume; same operations). */
+static inline double bridge_force(const saren_bridge_law *b, double V, double R, double gap) {
+  double S = 0.5 * gap;
+  if (S < b->s_min) S = b->s_min;
+  return saren_willett_force(R, V, b->gamma, b->cos_phi, S);
+}
+
 /* One contact. delta: overlap (may be negative if only bridged); R: effective
  * radius; vn, vt, vr: normal approach, slip and rolling speeds. History in
- * xi_t, xi_r, bridge. Returns 0 if the pair does not interact. */
-static inline int contact_law(const saren_world *w, double delta, double R, double vn, double vt, double vr,
-                              double *xi_t, double *xi_r, unsigned char *bridge, contact_out *o) {
+ * xi_t, xi_r, bridge. V, rupture: the contact's bridge volume and rupture
+ * separation (per_grain = 0: the world's, w->bridge). Returns 0 if the pair
+ * does not interact. */
+static FORCE_INLINE int contact_law(const saren_world *w, const int per_grain, double V, double rupture,
+                                    double delta, double R, double vn, double vt, double vr, double *xi_t,
+                                    double *xi_r, unsigned char *bridge, contact_out *o) {
   double fc = 0.0;
+  if (per_grain && !(V > 0.0)) *bridge = 0; /* a dry grain in the contact: no bridge */
   if (delta > 0.0) {
-    if (w->wet) *bridge = 1;
+    if (per_grain ? V > 0.0 : w->wet) *bridge = 1;
     double fn = saren_normal_force(w->k, w->eta, delta, vn);
     o->ft = saren_capped_spring(w->kt, w->eta_t, w->def.mu * fn, vt, w->dt, xi_t);
     o->fr = saren_capped_spring(w->kt, w->eta_t, w->def.mu_r * fn, vr, w->dt, xi_r);
-    if (*bridge) fc = saren_bridge_force(&w->bridge, R, -delta); /* overlapping: the s_min cap applies */
+    if (*bridge) fc = bridge_force(&w->bridge, V, R, -delta); /* overlapping: the s_min cap applies */
     o->fn_total = fn - fc;
     return 1;
   }
@@ -32,8 +58,8 @@ static inline int contact_law(const saren_world *w, double delta, double R, doub
   *xi_r = 0.0;
   if (*bridge) {
     double gap = -delta;
-    if (gap < w->bridge.rupture) {
-      fc = saren_bridge_force(&w->bridge, R, gap);
+    if (gap < rupture) {
+      fc = bridge_force(&w->bridge, V, R, gap);
       o->fn_total = -fc;
       o->ft = o->fr = 0.0;
       return 1;
@@ -43,7 +69,7 @@ static inline int contact_law(const saren_world *w, double delta, double R, doub
   return 0;
 }
 
-void saren_dem_forces(saren_world *w) {
+static FORCE_INLINE void forces_pass(saren_world *w, const int per_grain) {
   const int n = w->n;
   double *restrict fx = w->fx, *restrict fy = w->fy, *restrict tq = w->tq;
   const double *restrict x = w->x, *restrict y = w->y, *restrict vx = w->vx, *restrict vy = w->vy;
@@ -53,7 +79,8 @@ void saren_dem_forces(saren_world *w) {
   memset(tq, 0, (size_t)n * sizeof *tq);
   int contacts = 0, bridges = 0;
   double max_overlap = w->stats.max_overlap;
-  const double extra = w->bridge.rupture;
+  const double extra = w->rupture_max; /* early reject: no contact ruptures further out */
+  const double *restrict gv = w->gv, *restrict gr = w->gr, *restrict gq = w->gq, *restrict gg = w->gg;
   unsigned char *restrict asleep = w->asleep;
   double *restrict still = w->still;
   const double wake_v2 = w->def.sleep_speed * w->def.sleep_speed;
@@ -79,8 +106,15 @@ void saren_dem_forces(saren_world *w) {
     const double vn = dvx * nx + dvy * ny;
     const double vt = dvx * tx + dvy * ty + om[i] * r[i] + om[j] * r[j];
     const double vr = R * (om[i] - om[j]);
+    double V = w->bridge.volume, rupture = extra;
+    if (per_grain) {
+      const int same = gv[i] == gv[j];
+      V = same ? gv[i] : gq[i] * gq[j];
+      rupture = same ? gr[i] : gg[i] * gg[j];
+    }
     contact_out o;
-    if (!contact_law(w, delta, R, vn, vt, vr, &p->xi_t[k], &p->xi_r[k], &p->bridge[k], &o)) continue;
+    if (!contact_law(w, per_grain, V, rupture, delta, R, vn, vt, vr, &p->xi_t[k], &p->xi_r[k], &p->bridge[k], &o))
+      continue;
     if (delta > 0.0) {
       contacts++;
       if (delta > max_overlap) max_overlap = delta;
@@ -127,8 +161,12 @@ void saren_dem_forces(saren_world *w) {
       const double vt = vx[i] * tx + vy[i] * ty + om[i] * r[i];
       /* rolling arm at a wall: the grain radius (paper eq. 3: torque R_i |f_r|) */
       const double vr = r[i] * om[i];
+      const double V = per_grain ? gv[i] : w->bridge.volume;
+      const double rupture = per_grain ? gr[i] : extra;
       contact_out o;
-      if (!contact_law(w, delta, R, vn, vt, vr, &wl->xi_t[i], &wl->xi_r[i], &wl->bridge[i], &o)) continue;
+      if (!contact_law(w, per_grain, V, rupture, delta, R, vn, vt, vr, &wl->xi_t[i], &wl->xi_r[i], &wl->bridge[i],
+                       &o))
+        continue;
       if (delta > 0.0) {
         contacts++;
         if (delta > max_overlap) max_overlap = delta;
@@ -142,4 +180,9 @@ void saren_dem_forces(saren_world *w) {
   w->stats.contacts = contacts;
   w->stats.bridges = bridges;
   w->stats.max_overlap = max_overlap;
+}
+
+void saren_dem_forces(saren_world *w) {
+  if (w->per_grain) forces_pass(w, 1);
+  else forces_pass(w, 0);
 }

@@ -1,7 +1,8 @@
 /* Neighbour search: cell lists build a Verlet pair list with a skin.
  *
  * Pairs (i < j) whose centres are closer than r_i + r_j + cutoff_extra
- * (cutoff_extra = bridge rupture distance + skin) are listed, sorted by (i, j).
+ * (cutoff_extra = the largest bridge rupture distance of any contact + skin)
+ * are listed, sorted by (i, j).
  * The list is rebuilt when any grain has moved more than skin/2 since the
  * last build (then no pair can have come into range unseen). Contact history
  * is copied from the old list by merging the two sorted lists on (i, j). */

@@ -43,7 +43,8 @@ saren_world *saren_world_create(const saren_world_def *def, int capacity, saren_
            ALLOC(w->r, capacity) && ALLOC(w->m, capacity) && ALLOC(w->inv_m, capacity) &&
            ALLOC(w->inv_i, capacity) && ALLOC(w->x0, capacity) && ALLOC(w->y0, capacity) &&
            ALLOC(w->fixed, capacity) && ALLOC(w->id, capacity) && ALLOC(w->still, capacity) &&
-           ALLOC(w->asleep, capacity);
+           ALLOC(w->asleep, capacity) && ALLOC(w->gv, capacity) && ALLOC(w->gr, capacity) &&
+           ALLOC(w->gq, capacity) && ALLOC(w->gg, capacity);
   if (!ok) { saren_world_destroy(w); saren_fail(err, SAREN_ENOMEM, "out of memory for %d grains", capacity); return NULL; }
   w->need_rebuild = 1;
   return w;
@@ -58,7 +59,7 @@ void saren_world_destroy(saren_world *w) {
   if (!w) return;
   free(w->x); free(w->y); free(w->vx); free(w->vy); free(w->w); free(w->fx); free(w->fy); free(w->tq);
   free(w->r); free(w->m); free(w->inv_m); free(w->inv_i); free(w->x0); free(w->y0); free(w->fixed);
-  free(w->id); free(w->still); free(w->asleep);
+  free(w->id); free(w->still); free(w->asleep); free(w->gv); free(w->gr); free(w->gq); free(w->gg);
   for (int k = 0; k < w->nwalls; k++) { free(w->walls[k].xi_t); free(w->walls[k].xi_r); free(w->walls[k].bridge); }
   free_pairs(&w->pairs);
   free_pairs(&w->spare);
@@ -90,6 +91,7 @@ int saren_world_add_grain(saren_world *w, double x, double y, double r, int fixe
   w->id[i] = w->next_id++;
   w->still[i] = 0.0;
   w->asleep[i] = 0;
+  w->gv[i] = w->gr[i] = w->gq[i] = w->gg[i] = 0.0; /* per-grain mode: dry until set_grain_volumes */
   set_mass(w, i);
   for (int k = 0; k < w->nwalls; k++) { w->walls[k].xi_t[i] = w->walls[k].xi_r[i] = 0.0; w->walls[k].bridge[i] = 0; }
   w->need_rebuild = 1;
@@ -145,7 +147,14 @@ void saren_world_set_sleep(saren_world *w, double speed, double time) {
   for (int i = 0; i < w->n; i++) { w->asleep[i] = 0; w->still[i] = 0.0; }
 }
 
-/* Bridge law constants and the list cutoff follow from V. */
+/* Constants shared by both bridge modes: gamma, cos phi, s_min. */
+static void bridge_constants(saren_world *w) {
+  w->bridge.gamma = w->def.surface_tension;
+  w->bridge.cos_phi = cos(w->def.contact_angle * SAREN_PI / 180.0);
+  w->bridge.s_min = w->def.s_min;
+}
+
+/* Uniform mode: bridge law constants and the list cutoff follow from V. */
 static saren_status setup_bridge(saren_world *w, double V, saren_error *err) {
   if (!isfinite(V) || V < 0.0)
     return saren_fail(err, SAREN_EINVAL, "bridge volume %g m^3 must be finite and >= 0", V);
@@ -155,21 +164,40 @@ static saren_status setup_bridge(saren_world *w, double V, saren_error *err) {
     if (st) return st;
   }
   double phi = w->def.contact_angle * SAREN_PI / 180.0;
+  bridge_constants(w);
   w->bridge.volume = V;
-  w->bridge.gamma = w->def.surface_tension;
-  w->bridge.cos_phi = cos(phi);
-  w->bridge.s_min = w->def.s_min;
   w->bridge.rupture = V > 0.0 ? saren_bridge_rupture(V, phi) : 0.0;
   w->wet = V > 0.0;
   w->def.bridge_volume = V;
+  w->rupture_max = w->bridge.rupture;
   return SAREN_OK;
+}
+
+/* Per-grain mode: gr_i = 2 S_c(V_i), gq_i = sqrt(V_i), gg_i = sqrt(gr_i), so that
+ * a pair has V_ij = sqrt(V_i V_j) = gq_i gq_j and 2 S_c(V_ij) = (1 + phi/2) V_ij^(1/3)
+ * = gg_i gg_j (V_i and gr_i exactly when V_i = V_j, and at a wall).
+ * rupture_max = max_i gr_i bounds every contact's rupture. */
+static void setup_grain_bridges(saren_world *w) {
+  const double phi = w->def.contact_angle * SAREN_PI / 180.0;
+  double rmax = 0.0;
+  bridge_constants(w);
+  for (int i = 0; i < w->n; i++) {
+    const double V = w->gv[i];
+    w->gr[i] = V > 0.0 ? saren_bridge_rupture(V, phi) : 0.0;
+    w->gq[i] = sqrt(V);
+    w->gg[i] = sqrt(w->gr[i]);
+    if (w->gr[i] > rmax) rmax = w->gr[i];
+  }
+  w->rupture_max = rmax;
+  w->wet = 0; /* the uniform flag; per-grain contacts test V_ij > 0 */
 }
 
 saren_status saren_world_set_bridge_volume(saren_world *w, double V, saren_error *err) {
   double old_extra = w->cutoff_extra;
   saren_status st = setup_bridge(w, V, err);
   if (st) return st;
-  w->cutoff_extra = w->bridge.rupture + w->skin;
+  w->per_grain = 0;
+  w->cutoff_extra = w->rupture_max + w->skin;
   if (w->cutoff_extra > old_extra) w->need_rebuild = 1;
   if (!w->wet) { /* drying out completely removes every bridge */
     for (int p = 0; p < w->pairs.n; p++) w->pairs.bridge[p] = 0;
@@ -177,6 +205,35 @@ saren_status saren_world_set_bridge_volume(saren_world *w, double V, saren_error
   }
   for (int i = 0; i < w->n; i++) { w->asleep[i] = 0; w->still[i] = 0.0; }
   return SAREN_OK;
+}
+
+saren_status saren_world_set_grain_volumes(saren_world *w, const double *V, saren_error *err) {
+  if (!V) return saren_fail(err, SAREN_EINVAL, "grain volumes: NULL array");
+  /* validate everything first: a refused call leaves the world as it was */
+  for (int i = 0; i < w->n; i++) {
+    saren_error e = {0};
+    if (saren_bridge_check(V[i], w->r[i], &e) != SAREN_OK)
+      return saren_fail(err, SAREN_EINVAL, "grain %d (id %d, radius %g m): %s", i, w->id[i], w->r[i], e.msg);
+  }
+  double old_extra = w->cutoff_extra;
+  for (int i = 0; i < w->n; i++) w->gv[i] = V[i];
+  w->per_grain = 1;
+  setup_grain_bridges(w);
+  w->cutoff_extra = w->rupture_max + w->skin;
+  if (w->cutoff_extra > old_extra) w->need_rebuild = 1;
+  /* a dry grain dries each of its bridges (as drying out does in uniform mode) */
+  for (int p = 0; p < w->pairs.n; p++)
+    if (w->gv[w->pairs.i[p]] == 0.0 || w->gv[w->pairs.j[p]] == 0.0) w->pairs.bridge[p] = 0;
+  for (int k = 0; k < w->nwalls; k++)
+    for (int i = 0; i < w->n; i++)
+      if (w->gv[i] == 0.0) w->walls[k].bridge[i] = 0;
+  for (int i = 0; i < w->n; i++) { w->asleep[i] = 0; w->still[i] = 0.0; }
+  return SAREN_OK;
+}
+
+double saren_world_grain_volume(const saren_world *w, int i) {
+  if (i < 0 || i >= w->n) return NAN;
+  return w->per_grain ? w->gv[i] : w->def.bridge_volume;
 }
 
 saren_status saren_world_prepare(saren_world *w, saren_error *err) {
@@ -206,10 +263,12 @@ saren_status saren_world_prepare(saren_world *w, saren_error *err) {
   /* undamped collision time of the smallest pair (reduced mass m_min/2) */
   w->t_c = SAREN_PI * sqrt(0.5 * m_min / w->k);
   w->dt = d->dt_fraction * w->t_c;
-  saren_status st = setup_bridge(w, d->bridge_volume, err);
+  saren_status st = SAREN_OK;
+  if (w->per_grain) setup_grain_bridges(w); /* volumes were checked against each grain's radius when set */
+  else st = setup_bridge(w, d->bridge_volume, err);
   if (st) return st;
   w->skin = d->skin > 0.0 ? d->skin : 0.2 * w->r_max;
-  w->cutoff_extra = w->bridge.rupture + w->skin;
+  w->cutoff_extra = w->rupture_max + w->skin;
   w->stats.dt = w->dt;
   w->stats.t_c = w->t_c;
   st = saren_dem_build_pairs(w, err);
@@ -232,6 +291,7 @@ void saren_dem_compact(saren_world *w, const unsigned char *remove) {
       w->r[n] = w->r[i]; w->m[n] = w->m[i]; w->inv_m[n] = w->inv_m[i]; w->inv_i[n] = w->inv_i[i];
       w->x0[n] = w->x0[i]; w->y0[n] = w->y0[i]; w->fixed[n] = w->fixed[i]; w->id[n] = w->id[i];
       w->still[n] = w->still[i]; w->asleep[n] = w->asleep[i];
+      w->gv[n] = w->gv[i]; w->gr[n] = w->gr[i]; w->gq[n] = w->gq[i]; w->gg[n] = w->gg[i];
       for (int k = 0; k < w->nwalls; k++) {
         wall *wl = &w->walls[k];
         wl->xi_t[n] = wl->xi_t[i]; wl->xi_r[n] = wl->xi_r[i]; wl->bridge[n] = wl->bridge[i];

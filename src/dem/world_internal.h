@@ -41,13 +41,21 @@ struct saren_world {
   int nwalls;
   /* neighbours */
   pair_list pairs, spare;
-  double skin, cutoff_extra;     /* list cutoff: r_i + r_j + cutoff_extra */
+  double skin, cutoff_extra;     /* list cutoff: r_i + r_j + cutoff_extra (rupture_max + skin) */
   int *cell_head, *cell_next, ncx, ncy, ncell_cap;
   double cell_size, cx0, cy0;
   /* derived parameters */
   double k, kt, eta, eta_t, dt, t_c, r_max, r_min;
-  saren_bridge_law bridge;
-  int wet;
+  /* liquid bridges: one volume for every contact (uniform mode, saren_world_set_bridge_volume)
+   * or one per grain (per-grain mode, saren_world_set_grain_volumes; pair V_ij = sqrt(V_i V_j)) */
+  saren_bridge_law bridge;       /* gamma, cos phi, s_min (both modes); volume, rupture (uniform mode) */
+  int wet;                       /* uniform mode: V > 0 */
+  int per_grain;                 /* 1: per-grain mode */
+  double *gv;                    /* per grain: V_i [m^3] (per-grain mode; 0: dry) */
+  double *gr;                    /* 2 S_c(V_i) = (1 + phi/2) V_i^(1/3) [m]: at a wall, and for pairs with V_j = V_i */
+  double *gq;                    /* sqrt(V_i) [m^1.5]: V_ij = gq_i gq_j */
+  double *gg;                    /* sqrt(gr_i) [m^0.5]: 2 S_c(V_ij) = gg_i gg_j */
+  double rupture_max;            /* largest rupture separation of any contact [m] (uniform: bridge.rupture) */
   /* domain */
   int has_domain;
   double dxmin, dxmax, dymin, dymax, x_edge, y_edge;
