@@ -20,12 +20,22 @@
  * equivalent thickness layers * d / scale, metres instead of the table's tens
  * of cm); flows are grain-scale avalanches on a slope of the site's angles.
  *
- * Bridge volume. The DEM (saren/dem.h) has one bridge volume for the whole
- * world; every contact gets the same V: the climate's V at the sensitive
- * depth (season.depth). The design's V(z) per contact by depth below the local
- * free surface is NOT implemented (it would need a per-contact V in src/dem).
- * The sand layer is a few grains (about a millimetre) thick, so the strip
- * spans less than one layer of the climate's depth grid anyway.
+ * Bridge volume by depth (design §3: "each contact gets V(z) for the depth of the
+ * contact below the local free surface"). With dem.v_depth = profile (the default
+ * when the V source has a profile: the climate, a climate output file) every
+ * relaxation gives each grain the source's V at the depth of its centre below
+ * the free surface of its cell (the top of the highest grain in the cell, glued
+ * bed grains included), times dem.depth_scale; a contact's V is the geometric
+ * mean of its two grains' (saren/dem.h, saren_world_set_grain_volumes), so it is
+ * V at about the contact's depth where V(z) is smooth, and a dry grain makes a dry
+ * contact. Depths are taken when the relaxation starts: a grain keeps its water
+ * while it flows (seconds) and gets the V of its new depth at the next event.
+ * dem.depth_scale = 1 (default) uses the grains' real depths (they are real-size
+ * grains: a 4-grain sand layer spans ~1 mm, within the climate's top layers);
+ * 1/scale maps them to site-equivalent depths like the view's thickness (then the
+ * sand spans decimetres of the site's column). dem.v_depth = sensitive gives every
+ * contact the V at the sensitive depth (season.depth), as table mode does.
+ * Events, the "drier" rule and the records still use V at the sensitive depth.
  *
  * View (outputs like table mode). Cells of width cell_grains * d_mean along x
  * form a saren_slope "view" in SITE-EQUIVALENT metres (strip lengths / scale):
@@ -64,6 +74,9 @@
  * is roughness, not a sand slope). */
 #define SAREN_DEM_SAND_D 1.5
 
+/* dem.v_depth: where a contact's bridge volume comes from */
+enum { SAREN_DEM_V_PROFILE = 0, SAREN_DEM_V_SENSITIVE = 1 };
+
 typedef struct saren_slope_dem_def {
   saren_world_def world;   /* contact and bridge parameters (k, mu, ...); gravity, dt, sleep set below */
   saren_list profile_x, profile_z; /* site bedrock profile [m] (as saren_slope_def) */
@@ -88,6 +101,8 @@ typedef struct saren_slope_dem_def {
   double reserve;          /* extra capacity for deposited grains, fraction of `grains`; 0.2 */
   int relax_every;         /* season: 1 relax at every V event; 0 (default) only when V is below the
                             * driest V the strip has stood at since it last changed (flow, deposit) */
+  int v_depth;             /* SAREN_DEM_V_PROFILE (default) or SAREN_DEM_V_SENSITIVE (see "Bridge volume by depth") */
+  double depth_scale;      /* climate depth per strip depth below the free surface; 1 (real grain depths) */
   double rho_bulk;         /* [kg m^-3] view: mass per site-equivalent volume (as table mode) */
   double h_cover;          /* [m] view: deposit that erases a track (as table mode) */
 } saren_slope_dem_def;
@@ -98,7 +113,7 @@ void saren_slope_dem_def_default(saren_slope_dem_def *d);
 
 /* Config keys dem.* bound to d (for saren season); returns how many were
  * written (at most SAREN_DEM_MAX_KEYS). */
-#define SAREN_DEM_MAX_KEYS 24
+#define SAREN_DEM_MAX_KEYS 28
 int saren_slope_dem_keys(saren_slope_dem_def *d, saren_key *keys);
 
 typedef struct saren_slope_dem saren_slope_dem;
@@ -139,6 +154,23 @@ void saren_slope_dem_free(saren_slope_dem *s);
 saren_status saren_slope_dem_relax(saren_slope_dem *s, double V, double t, int settle, saren_dem_flow *flow,
                                    saren_error *err);
 
+/* V per grain from a depth profile: vz(ctx, n, depth, v, err) fills v[i] = V [m^3]
+ * at depth[i] [m] below the free surface (the V source's profile). */
+typedef saren_status (*saren_dem_vprofile)(void *ctx, int n, const double *depth, double *v, saren_error *err);
+
+/* As saren_slope_dem_relax, but each grain's V is vz at its depth (see "Bridge
+ * volume by depth"; depths times def.depth_scale). */
+saren_status saren_slope_dem_relax_profile(saren_slope_dem *s, saren_dem_vprofile vz, void *ctx, double t, int settle,
+                                           saren_dem_flow *flow, saren_error *err);
+
+/* Depth [m, strip] of every grain's centre below its cell's free surface (world
+ * index order, bed grains included; >= 0), as used by relax_profile. depth has
+ * room for saren_world_grains(world).n entries. */
+void saren_slope_dem_grain_depths(const saren_slope_dem *s, double *depth);
+
+/* Range of the grains' V at the last relaxation [m^3] (uniform: both the V). */
+void saren_slope_dem_v_range(const saren_slope_dem *s, double *vmin, double *vmax);
+
 /* Steepest free-surface angle [deg] (-90 if no window holds sand); *x_at
  * (may be NULL): site-equivalent x of the window centre. */
 double saren_slope_dem_steepest(const saren_slope_dem *s, double *x_at);
@@ -174,7 +206,9 @@ double saren_slope_dem_volume(const saren_slope_dem *s);
  * some V stay at rest at any larger V (cohesion grows with V: seed paper
  * Fig. 2); it is what makes a diurnal V cycle affordable.
  * theta_c/theta_r of the records come from cal (NaN without one): the DEM's
- * own angles are emergent. Initial settling: relax (no tracks) at settle_v or
+ * own angles are emergent. Each relaxation uses the source's V profile by depth
+ * if the source has one and def v_depth is SAREN_DEM_V_PROFILE, else V at the
+ * sensitive depth for every contact. Initial settling: relax (no tracks) at settle_v or
  * V(t_start). */
 saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *src, const saren_calib *cal,
                                   saren_slope_dem *dem, saren_season_out *out, saren_season_progress progress,

@@ -1,7 +1,7 @@
 /* DEM-mode slope: a 2D DEM strip of the slope, a scaled analogue of the site
  * profile (saren/slope_dem.h). Drives a saren_world (saren/dem.h) without
  * touching its internals: glued bed grains, one upper wall, an open lower end,
- * one global bridge volume, sleeping for the grains at rest. */
+ * a bridge volume per grain by depth (or one for all), sleeping for the grains at rest. */
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <stdlib.h>
@@ -19,6 +19,9 @@
 #define GEN_JITTER 0.05
 /* Gap between glued bed grains and clearance of new grains / r_min (numerical, << a grain) */
 #define BED_GAP 0.02
+/* Reach (in d_max) from the lower end within which a grain dropping under the bed left over
+ * the end: a wet grain was seen 3.5 d_max back under the bed row (test_dem_constant) */
+#define EDGE_SWING_D 10.0
 /* Steps between at-rest checks (as the repose scene) */
 #define CHECK_STEPS 200
 
@@ -38,6 +41,9 @@ struct saren_slope_dem {
   double *rad, *xs, *ys, *xreach;
   unsigned char *was, *now;
   int *cross;               /* per cell */
+  double *gdepth, *gv;      /* per world index: depth below the free surface, V (relax_profile) */
+  double *ctop;             /* per cell: free surface incl. bed grains (scratch of grain_depths) */
+  double vmin, vmax;        /* range of the grains' V at the last relaxation */
   gsl_rng *rng;
   double budget;            /* deposit not yet made into grains: solid area [m^2] (strip) */
   saren_slope_dem_stats st;
@@ -72,6 +78,9 @@ void saren_slope_dem_def_default(saren_slope_dem_def *d) {
   d->settle_time_max = 10.0;
   d->relax_time_max = 5.0;
   d->reserve = 0.2;
+  d->world.mu_r = 0.1;         /* calibrated to the 30 deg dry repose angle of RSL (docs/repose.md; as `saren repose`) */
+  d->v_depth = SAREN_DEM_V_PROFILE;
+  d->depth_scale = 1.0;        /* real grain depths (slope_dem.h) */
 }
 
 int saren_slope_dem_keys(saren_slope_dem_def *d, saren_key *k) {
@@ -87,7 +96,7 @@ int saren_slope_dem_keys(saren_slope_dem_def *d, saren_key *k) {
   K("dem.k", SAREN_KEY_DOUBLE, &d->world.k, 1e-6, 1e12, "N m-1", "normal stiffness (repose default 10, docs/performance.md)");
   K("dem.tc_per_dt", SAREN_KEY_DOUBLE, &d->tc_per_dt, 2, 1e6, "", "t_c / dt (design §1: 50)");
   K("dem.mu", SAREN_KEY_DOUBLE, &d->world.mu, 0, 10, "", "sliding friction (paper §3.3: 0.6)");
-  K("dem.mu_r", SAREN_KEY_DOUBLE, &d->world.mu_r, 0, 10, "", "rolling friction (paper §3.3: 0.075)");
+  K("dem.mu_r", SAREN_KEY_DOUBLE, &d->world.mu_r, 0, 10, "", "rolling friction (0.1: 30 deg dry, docs/repose.md; paper Table 1: 0.075)");
   K("dem.cell_grains", SAREN_KEY_DOUBLE, &d->cell_grains, 0.5, 100, "d_mean", "output cell width");
   K("dem.slope_window", SAREN_KEY_DOUBLE, &d->slope_window, 2, 1000, "d_mean", "fit window of the steepest free-surface slope");
   K("dem.move_min", SAREN_KEY_DOUBLE, &d->move_min, 0.01, 100, "d_mean", "a grain displaced more than this moved");
@@ -99,6 +108,9 @@ int saren_slope_dem_keys(saren_slope_dem_def *d, saren_key *k) {
   K("dem.settle_time_max", SAREN_KEY_DOUBLE, &d->settle_time_max, 1e-3, 1e4, "s", "limit of the initial wet settling");
   K("dem.relax_time_max", SAREN_KEY_DOUBLE, &d->relax_time_max, 1e-3, 1e4, "s", "limit of one relaxation (counted if hit)");
   K("dem.relax_every", SAREN_KEY_BOOL, &d->relax_every, 0, 0, "", "relax at every V event (default: only when V falls below the driest V the unchanged strip stood at)");
+  k[n++] = (saren_key){"dem.v_depth", SAREN_KEY_ENUM, &d->v_depth, 0, 0, "profile|sensitive", "",
+                       "each grain's V at its depth below the free surface, or V at season.depth for all", 0};
+  K("dem.depth_scale", SAREN_KEY_DOUBLE, &d->depth_scale, 1e-3, 1e6, "", "climate depth per strip depth (1: real grain depths; 1/scale: site-equivalent)");
   K("dem.reserve", SAREN_KEY_DOUBLE, &d->reserve, 0, 10, "", "capacity for deposited grains, fraction of dem.grains");
 #undef K
   return n;
@@ -109,6 +121,7 @@ void saren_slope_dem_free(saren_slope_dem *s) {
   saren_world_destroy(s->w);
   free(s->bed_top); free(s->surf);
   free(s->rad); free(s->xs); free(s->ys); free(s->xreach); free(s->was); free(s->now); free(s->cross);
+  free(s->gdepth); free(s->gv); free(s->ctop);
   saren_slope_free(&s->view);
   if (s->rng) gsl_rng_free(s->rng);
   free(s);
@@ -269,14 +282,68 @@ static saren_status run_to_rest(saren_slope_dem *s, double t_max, int *at_rest, 
   return SAREN_OK;
 }
 
+void saren_slope_dem_grain_depths(const saren_slope_dem *s, double *depth) {
+  saren_grains g = saren_world_grains(s->w);
+  int n = s->view.n;
+  /* free surface per cell: the top of the highest grain (bed grains included) */
+  double *top = s->ctop;
+  for (int c = 0; c < n; c++) top[c] = s->bed_top[c];
+  for (int i = 0; i < g.n; i++) {
+    int c = cell_of(s, g.x[i]);
+    double tp = g.y[i] + g.r[i];
+    if (tp > top[c]) top[c] = tp;
+  }
+  for (int i = 0; i < g.n; i++) {
+    double d = top[cell_of(s, g.x[i])] - g.y[i];
+    depth[i] = d > 0 ? d : 0.0;
+  }
+}
+
+void saren_slope_dem_v_range(const saren_slope_dem *s, double *vmin, double *vmax) {
+  if (vmin) *vmin = s->vmin;
+  if (vmax) *vmax = s->vmax;
+}
+
+static saren_status relax_body(saren_slope_dem *s, double t, int settle, saren_dem_flow *flow, double c0,
+                               saren_error *err);
+
 saren_status saren_slope_dem_relax(saren_slope_dem *s, double V, double t, int settle, saren_dem_flow *flow,
                                    saren_error *err) {
-  saren_dem_flow f;
-  memset(&f, 0, sizeof f);
-  f.x_top = f.x_runout = NAN;
   double c0 = saren_thread_cpu_seconds();
   saren_status st = saren_world_set_bridge_volume(s->w, V, err);
   if (st) return st;
+  s->vmin = s->vmax = V;
+  return relax_body(s, t, settle, flow, c0, err);
+}
+
+saren_status saren_slope_dem_relax_profile(saren_slope_dem *s, saren_dem_vprofile vz, void *ctx, double t, int settle,
+                                           saren_dem_flow *flow, saren_error *err) {
+  double c0 = saren_thread_cpu_seconds();
+  saren_grains g = saren_world_grains(s->w);
+  saren_slope_dem_grain_depths(s, s->gdepth);
+  for (int i = 0; i < g.n; i++) s->gdepth[i] *= s->def.depth_scale;
+  saren_status st = vz(ctx, g.n, s->gdepth, s->gv, err);
+  if (st) return st;
+  double lo = INFINITY, hi = -INFINITY;
+  for (int i = 0; i < g.n; i++) {
+    if (!(s->gv[i] >= 0) || !isfinite(s->gv[i]))
+      return saren_fail(err, SAREN_EINVAL, "slope dem: V profile gave %g m^3 at depth %g m (must be finite and >= 0)",
+                        s->gv[i], s->gdepth[i]);
+    if (s->gv[i] < lo) lo = s->gv[i];
+    if (s->gv[i] > hi) hi = s->gv[i];
+  }
+  if ((st = saren_world_set_grain_volumes(s->w, s->gv, err))) return st;
+  s->vmin = g.n ? lo : 0.0;
+  s->vmax = g.n ? hi : 0.0;
+  return relax_body(s, t, settle, flow, c0, err);
+}
+
+static saren_status relax_body(saren_slope_dem *s, double t, int settle, saren_dem_flow *flow, double c0,
+                               saren_error *err) {
+  saren_dem_flow f;
+  memset(&f, 0, sizeof f);
+  f.x_top = f.x_runout = NAN;
+  saren_status st;
   saren_grains g = saren_world_grains(s->w);
   memset(s->was, 0, (size_t)s->cap);
   for (int i = 0; i < g.n; i++) {
@@ -460,12 +527,13 @@ saren_slope_dem *saren_slope_dem_create(const saren_slope_dem_def *d, saren_erro
   s->bed_top = malloc(nb); s->surf = malloc(nb); s->cross = calloc((size_t)ncell, sizeof *s->cross);
   s->rad = calloc((size_t)s->cap, sizeof(double)); s->xs = malloc(cb); s->ys = malloc(cb); s->xreach = malloc(cb);
   s->was = calloc((size_t)s->cap, 1); s->now = calloc((size_t)s->cap, 1);
+  s->gdepth = malloc(cb); s->gv = malloc(cb); s->ctop = malloc(nb);
   saren_slope *v = &s->view;
   v->x = malloc(nb); v->zb = malloc(nb); v->h = calloc((size_t)ncell, sizeof(double)); v->track_t = malloc(nb);
   v->cover = calloc((size_t)ncell, sizeof(double)); v->flux = calloc((size_t)ncell, sizeof(double));
   v->h_old = calloc((size_t)ncell, sizeof(double)); v->active = calloc((size_t)ncell, 1);
   if (!s->w || !s->rng || !s->bed_top || !s->surf || !s->cross || !s->rad || !s->xs || !s->ys || !s->xreach || !s->was ||
-      !s->now || !v->x || !v->zb || !v->h || !v->track_t || !v->cover || !v->flux || !v->h_old || !v->active) {
+      !s->now || !s->gdepth || !s->gv || !s->ctop || !v->x || !v->zb || !v->h || !v->track_t || !v->cover || !v->flux || !v->h_old || !v->active) {
     if (s->w) saren_fail(err, SAREN_ENOMEM, "slope dem: out of memory for %d grains", s->cap);
     saren_slope_dem_free(s);
     return NULL;
@@ -535,11 +603,12 @@ saren_slope_dem *saren_slope_dem_create(const saren_slope_dem_def *d, saren_erro
   double top_y = s->zmax + (d->layers + 10.0) * colsp;
   saren_world_add_wall(s->w, 0.0, -2.0 * s->dmax, 0.0, top_y + 200.0 * s->dmax);
   /* domain: past the lower end (x > L + 2 d_max, or dropping 10 d_max below
-   * the lowest bed point within 3 d_max of the end: wet grains swing back
-   * under the edge on their bridges before they drop) is leaving over the
-   * end; elsewhere (through the bed, over the top wall) it is lost */
+   * the lowest bed point within EDGE_SWING_D d_max of the end: wet grains swing
+   * back under the edge on their bridges, and crawl along the underside of the
+   * bed row, before they drop) is leaving over the end; elsewhere (through the
+   * bed, over the top wall) it is lost */
   saren_world_set_domain(s->w, -2.0 * s->dmax, s->L + 2.0 * s->dmax, -10.0 * s->dmax, top_y + 400.0 * s->dmax,
-                         s->L - 3.0 * s->dmax, top_y + 1000.0 * s->dmax);
+                         s->L - EDGE_SWING_D * s->dmax, top_y + 1000.0 * s->dmax);
   saren_status st = saren_world_prepare(s->w, err);
   if (st) { saren_slope_dem_free(s); return NULL; }
   double c0 = saren_thread_cpu_seconds();
@@ -574,6 +643,11 @@ static saren_status dem_add_flow(saren_season_out *o, const saren_vstate *st, co
   return saren_season_add_flow(o, &ev, err);
 }
 
+static saren_status src_profile(void *ctx, int n, const double *depth, double *v, saren_error *err) {
+  saren_vsource *src = ctx;
+  return src->profile(src->self, n, depth, v, err);
+}
+
 saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *src, const saren_calib *cal,
                                   saren_slope_dem *dem, saren_season_out *out, saren_season_progress progress,
                                   void *progress_ctx, saren_error *err) {
@@ -590,7 +664,11 @@ saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *sr
   if (!(t_end > t0)) return saren_fail(err, SAREN_EINVAL, "season dem: empty time range [%g, %g] s", t0, t_end);
   double vs = isnan(def->settle_v) ? st.v : def->settle_v;
   saren_dem_flow flow;
-  if ((s = saren_slope_dem_relax(dem, vs, st.t, 1, &flow, err))) return s;
+  const int by_depth = src->profile && dem->def.v_depth == SAREN_DEM_V_PROFILE;
+  /* the initial settling at a given settle_v is uniform; otherwise as every later relaxation */
+  if (by_depth && isnan(def->settle_v)) s = saren_slope_dem_relax_profile(dem, src_profile, src, st.t, 1, &flow, err);
+  else s = saren_slope_dem_relax(dem, vs, st.t, 1, &flow, err);
+  if (s) return s;
   double tc = cal ? saren_calib_theta_c(cal, st.v) : NAN, tr = cal ? saren_calib_theta_r(cal, st.v) : NAN;
   if ((s = dem_add_rec(out, dem, &st, tc, tr, def->track_max_age, 0, err))) return s;
   double v_ref = st.v, next_out = t0 + def->output_dt, v_floor = vs;
@@ -628,7 +706,9 @@ saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *sr
      * driest V this strip (unchanged since) has already stood at: wetter grains hold more */
     int drier = !(st.v >= v_floor);
     if ((event && (dem->def.relax_every || drier)) || inserted > 0) {
-      if ((s = saren_slope_dem_relax(dem, st.v, st.t, 0, &flow, err))) return s;
+      s = by_depth ? saren_slope_dem_relax_profile(dem, src_profile, src, st.t, 0, &flow, err)
+                   : saren_slope_dem_relax(dem, st.v, st.t, 0, &flow, err);
+      if (s) return s;
       if (flow.moved > 0 && (s = dem_add_flow(out, &st, &flow, saren_slope_dem_view(dem)->rho_bulk, err))) return s;
       v_floor = (flow.moved > 0 || inserted > 0) ? st.v : fmin(v_floor, st.v);
     } else if (event) {
