@@ -10,13 +10,13 @@
  *    layer did not fail up to 90° and the repose pile stood (runs/out/
  *    calibrate.nc.journal, k = 10 N/m, same grains), i.e. θc(1e-17) > 45°;
  *  - dry grains cannot hold 45°: the calibration (saren calibrate
- *    runs/calibrate.ini, 5 seeds, k = 10 N/m, dt = t_c/50, 250 ± 50 µm,
- *    runs/calibration/mars_250um_mur0.075.nc) gives θc(0) = 33.5 ± 1.4°;
+ *    runs/calibrate.ini, 5 seeds, k = 10 N/m, dt = t_c/50, 250 ± 50 µm, μ_r = 0.1
+ *    as the strip, runs/calibration/mars_250um_mur0.1.nc) gives θc(0) = 36.3 ± 1.8°;
  *  - the deposit's steepest free surface after the last (dry) relaxation must
- *    lie within the calibrated θr spread at V = 0: θr(0) = 28.3 ± 3.7° (same
- *    table), taken as mean ± 2 sd = [21.0°, 35.6°] (the strip is one seed; its
- *    16-d fit window adds about a degree). The repose scene alone gives
- *    27.9 ± 2.8° (docs/data/points_sleep.csv ref_dry), inside that band;
+ *    lie within the calibrated θr spread at V = 0: θr(0) = 30.7 ± 4.6° (same
+ *    table, tilt), taken as mean ± 2 sd = [21.5°, 39.8°] (the strip is one seed;
+ *    its 16-d fit window adds about a degree). The repose scene alone gives
+ *    29.9 ± 2.8° (same table), inside that band;
  *  - the avalanche (the steepest slope drops by >= 5°) comes at the first V of
  *    the ramp where the calibrated θc(V) is below the strip's slope; at wetter
  *    V the loose wet deposit may slump (grains move, the slope does not drop). */
@@ -28,9 +28,9 @@
 
 /* the shipped calibration (saren calibrate runs/calibrate.ini); its values at V = 0 are
  * the fallback if the file cannot be read */
-#define CALIB_TABLE "runs/calibration/mars_250um_mur0.075.nc"
-#define THETA_R_DRY 28.27   /* deg, theta_r(V = 0) of that table (5 seeds) */
-#define THETA_R_DRY_SD 3.65 /* deg, its theta_r_sd */
+#define CALIB_TABLE "runs/calibration/mars_250um_mur0.1.nc"
+#define THETA_R_DRY 30.66   /* deg, theta_r(V = 0) of that table (5 seeds) */
+#define THETA_R_DRY_SD 4.59 /* deg, its theta_r_sd */
 #define INCLINE_DEG 45.0
 /* a relaxation that lowers the steepest sand slope by this much is the avalanche
  * (slumps of the loose wet deposit change it by a few degrees either way) */
