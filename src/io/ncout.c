@@ -1,8 +1,11 @@
-/* NetCDF writer: temp file + rename, CF attributes, one checking macro. */
+/* NetCDF writer: temp file + rename, CF attributes, one checking macro.
+ * An interrupted run (SIGINT, SIGTERM, SIGHUP) removes its temp files before it
+ * dies, so no partial output is left under any name. */
 #include "saren/ncout.h"
 
 #include <math.h>
 #include <netcdf.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +14,7 @@
 
 struct saren_nc {
   int ncid;
+  int slot; /* in the signal handler's list of temp files (-1: not listed) */
   char *path, *tmp;
   saren_error err;
 };
@@ -24,6 +28,49 @@ struct saren_nc {
                         nc_strerror(rc_));                                                              \
   } while (0)
 
+/* Temp files of the open outputs, for the signal handler (static storage: the
+ * handler may only call async-signal-safe functions such as unlink). */
+#define NC_OPEN_MAX 8
+#define NC_TMP_PATH_MAX 4096
+static char open_tmp[NC_OPEN_MAX][NC_TMP_PATH_MAX];
+static volatile sig_atomic_t open_used[NC_OPEN_MAX];
+
+static void on_fatal_signal(int sig) {
+  for (int i = 0; i < NC_OPEN_MAX; i++)
+    if (open_used[i]) unlink(open_tmp[i]);
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+/* Register a temp path (returns its slot, or -1 if none is free or it is too long). */
+static int track_tmp(const char *tmp) {
+  static int installed = 0;
+  if (!installed) {
+    installed = 1;
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++) {
+      struct sigaction old, sa;
+      memset(&sa, 0, sizeof sa);
+      sa.sa_handler = on_fatal_signal;
+      sigemptyset(&sa.sa_mask);
+      /* keep a handler the caller installed (or an ignored signal) */
+      if (sigaction(sigs[k], NULL, &old) == 0 && old.sa_handler == SIG_DFL) sigaction(sigs[k], &sa, NULL);
+    }
+  }
+  if (strlen(tmp) >= NC_TMP_PATH_MAX) return -1;
+  for (int i = 0; i < NC_OPEN_MAX; i++)
+    if (!open_used[i]) {
+      strcpy(open_tmp[i], tmp);
+      open_used[i] = 1;
+      return i;
+    }
+  return -1;
+}
+
+static void untrack_tmp(int slot) {
+  if (slot >= 0 && slot < NC_OPEN_MAX) open_used[slot] = 0;
+}
+
 const char *saren_nc_error(const saren_nc *nc) { return nc ? nc->err.msg : "no file"; }
 
 saren_nc *saren_nc_create(const char *path, const char *title, int argc, char *const *argv,
@@ -36,8 +83,10 @@ saren_nc *saren_nc_create(const char *path, const char *title, int argc, char *c
   if (!nc->path || !nc->tmp) { free(nc->path); free(nc->tmp); free(nc); saren_fail(err, SAREN_ENOMEM, "out of memory"); return NULL; }
   strcpy(nc->path, path);
   snprintf(nc->tmp, n + 32, "%s.tmp.%ld", path, (long)getpid());
+  nc->slot = track_tmp(nc->tmp);
   int rc = nc_create(nc->tmp, NC_CLOBBER | NC_NETCDF4, &nc->ncid);
   if (rc != NC_NOERR) {
+    untrack_tmp(nc->slot);
     saren_fail(err, SAREN_EIO, "%s: cannot create output file: %s", path, nc_strerror(rc));
     free(nc->path); free(nc->tmp); free(nc);
     return NULL;
@@ -215,6 +264,7 @@ saren_status saren_nc_close(saren_nc *nc, int commit, saren_error *err) {
   } else {
     remove(nc->tmp);
   }
+  untrack_tmp(nc->slot);
   if (st != SAREN_OK && err) *err = nc->err;
   free(nc->path);
   free(nc->tmp);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # saren climate from the command line: a short run writes a CF-valid file;
-# a bad site file or a bad override exits non-zero with one line and leaves no file.
+# a bad site file or a bad override exits non-zero with one line and leaves no file;
+# a run interrupted while it writes (SIGTERM, SIGHUP; SIGINT alike) leaves no file either.
 # usage: test_climate_cli.sh SAREN CF_CHECK
 set -u
 saren=$1; cf=$2
@@ -33,4 +34,16 @@ check "no output file left" '! ls $tmp/bad2.nc* > /dev/null 2>&1'
 "$saren" climate climate/palikir.ini run.forcing=hourly run.output=$tmp/bad3.nc > /dev/null 2> $tmp/err4; rc=$?
 check "unknown forcing name refused with one line (rc $rc): $(cat $tmp/err4)" '[ $rc -ne 0 ] && [ $(wc -l < $tmp/err4) -eq 1 ] && grep -q "run.forcing" $tmp/err4'
 check "no output file left" '! ls $tmp/bad3.nc* > /dev/null 2>&1'
+# 4. interrupted while writing: the temp file is removed, no output appears
+# (SIGINT is ignored by background jobs of a non-interactive shell, so the test sends TERM and HUP)
+for sig in TERM HUP; do
+  out4=$tmp/int_$sig.nc
+  "$saren" climate climate/palikir.ini run.output=$out4 run.years=20 run.spinup_max=1 > /dev/null 2>&1 &
+  pid=$!
+  for i in $(seq 1 200); do ls $out4.tmp.* > /dev/null 2>&1 && break; sleep 0.05; done
+  had_tmp=0; ls $out4.tmp.* > /dev/null 2>&1 && had_tmp=1
+  kill -$sig $pid; wait $pid; rc=$?
+  check "SIG$sig while writing: the run had a temp file ($had_tmp), exits non-zero (rc $rc)" '[ $had_tmp -eq 1 ] && [ $rc -ne 0 ]'
+  check "SIG$sig: neither the output nor its temp file is left" '! ls $out4* > /dev/null 2>&1'
+done
 exit $fail
