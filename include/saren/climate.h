@@ -83,7 +83,8 @@ typedef struct saren_climate_def {
   double dz_top;          /* thickness of the top layer [m] (1e-3) */
   double depth;           /* depth of the column bottom [m] (1.0; annual skin depth ~1 m) */
   double rtol;            /* CVODE relative tolerance (default from docs/climate-numerics.md) */
-  double atol;            /* absolute tolerance as a fraction of the scales 100 K, rho_sat,ice(210 K), w(V=1e-18 m^3) */
+  double atol;            /* absolute tolerance as a fraction of the scales 100 K (T), phi rho_sat,ice(210 K) (m; kinetic:
+                             rho_sat,ice(210 K) for rho, w(V=1e-18 m^3) for w) */
   double max_step;        /* largest CVODE step [s] (0: none) */
   long max_steps;         /* CVODE steps allowed between two outputs/events */
   int forcing;            /* saren_climate_forcing */

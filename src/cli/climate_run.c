@@ -32,7 +32,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
       {"run.output_interval", SAREN_KEY_DOUBLE, &o->output_interval, 60, 1e7, NULL, "s", "interval of the NetCDF records (a tenth of a sol)", 0},
       {"run.forcing", SAREN_KEY_ENUM, &d->forcing, 0, 0, "diurnal|sol-mean", "", "diurnal cycle, or sol-averaged insolation", 0},
       {"run.rtol", SAREN_KEY_DOUBLE, &d->rtol, 1e-12, 1e-1, NULL, "", "CVODE relative tolerance (docs/climate-numerics.md)", 0},
-      {"run.atol", SAREN_KEY_DOUBLE, &d->atol, 1e-14, 1e-1, NULL, "", "CVODE absolute tolerance, fraction of the scales 100 K, rho_sat,ice(210 K), w(1e-18 m^3)", 0},
+      {"run.atol", SAREN_KEY_DOUBLE, &d->atol, 1e-14, 1e-1, NULL, "", "CVODE absolute tolerance, fraction of the scales 100 K (T) and phi rho_sat,ice(210 K) (water; docs/climate-numerics.md)", 0},
       {"run.solver", SAREN_KEY_ENUM, &d->solver, 0, 0, "band|dense", "", "linear solver of the Newton iteration", 0},
       {"run.layers", SAREN_KEY_INT, &d->layers, 3, 200, NULL, "", "number of layers (geometric grid)", 0},
       {"run.dz_top", SAREN_KEY_DOUBLE, &d->dz_top, 1e-5, 0.1, NULL, "m", "thickness of the top layer", 0},
