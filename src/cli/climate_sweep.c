@@ -176,13 +176,12 @@ static void line(const char *method, double rtol, const year_record *r, const ye
   fflush(stdout);
 }
 
-/* Start state of the sweep for an exchange model: a sol-mean year, then 10 diurnal
- * sols (malloc'ed state and phases; returns 1 with err set on failure). */
-static int start_state(const climate_opts *o, int exchange, double **yo, signed char **pho, int *no, int *No,
-                       double *t0, double *ls0, saren_error *err) {
+/* Start state of the sweep for a model def (exchange model, grid): a sol-mean year,
+ * then 10 diurnal sols (malloc'ed state and phases; returns 1 with err set on failure). */
+static int start_state(const climate_opts *o, const saren_climate_def *base, double **yo, signed char **pho, int *no,
+                       int *No, double *t0, double *ls0, saren_error *err) {
   const double sol = SAREN_MARS_SOL_S;
-  saren_climate_def d0 = o->def;
-  d0.exchange = exchange;
+  saren_climate_def d0 = *base;
   d0.forcing = SAREN_FORCING_SOL_MEAN;
   saren_climate *c = saren_climate_create(&o->site, &d0, err);
   if (!c || saren_climate_advance(c, SAREN_MARS_YEAR_S, err) != SAREN_OK) {
@@ -202,8 +201,7 @@ static int start_state(const climate_opts *o, int exchange, double **yo, signed 
   memcpy(y, saren_climate_state(c), sizeof(double) * (size_t)n);
   saren_climate_profiles(c, NULL, NULL, NULL, ph);
   saren_climate_destroy(c);
-  saren_climate_def dd = o->def;
-  dd.exchange = exchange;
+  saren_climate_def dd = *base;
   dd.forcing = SAREN_FORCING_DIURNAL;
   dd.t_start = SAREN_MARS_YEAR_S;
   c = saren_climate_create(&o->site, &dd, err);
@@ -232,7 +230,7 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
   int n, N;
   double *y = NULL, t0, ls0;
   signed char *ph = NULL;
-  if (start_state(o, o->def.exchange, &y, &ph, &n, &N, &t0, &ls0, &err)) return cli_error(a, err.msg);
+  if (start_state(o, &o->def, &y, &ph, &n, &N, &t0, &ls0, &err)) return cli_error(a, err.msg);
   saren_climate_def dd = o->def;
   dd.forcing = SAREN_FORCING_DIURNAL;
   dd.t_start = SAREN_MARS_YEAR_S;
@@ -278,6 +276,30 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
     line("cvode-dense", rd[k], &r, &ref, span, NULL);
     year_record_free(&r);
   }
+  /* coarser grids (3/4 and 1/2 of the layers; same top layer and depth), from their own
+   * start states, at the default tolerances: the cost and the error of fewer layers
+   * (run with run.layers=64 for the error of the default 32-layer grid) */
+  const int coarse[] = {(3 * o->def.layers) / 4, o->def.layers / 2};
+  for (int k = 0; k < 2 && coarse[k] >= 3; k++) {
+    double *y2 = NULL, t2, l2;
+    signed char *ph2 = NULL;
+    int n2, N2;
+    year_record r;
+    saren_climate_def dk = o->def;
+    dk.layers = coarse[k];
+    char name[32];
+    snprintf(name, sizeof name, "band-%d-layers", coarse[k]);
+    dk.forcing = SAREN_FORCING_DIURNAL;
+    if (start_state(o, &dk, &y2, &ph2, &n2, &N2, &t2, &l2, &err) ||
+        climate_run_span(&o->site, &dk, t2, y2, ph2, dt, span, &r, &err))
+      printf("%s: %s\n", name, err.msg);
+    else {
+      line(name, dk.rtol, &r, &ref, span, "(coarser grid, from its own spin-up)");
+      year_record_free(&r);
+    }
+    free(y2);
+    free(ph2);
+  }
   {
     /* the other exchange model, from its own start state, at the reference tolerance:
      * the difference of the two models (not a numerical error) */
@@ -291,7 +313,9 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
     dk.exchange = other;
     dk.rtol = o->bench_ref_rtol;
     dk.atol = o->bench_ref_rtol / 10;
-    if (start_state(o, other, &y2, &ph2, &n2, &N2, &t2, &l2, &err) ||
+    saren_climate_def base = o->def;
+    base.exchange = other;
+    if (start_state(o, &base, &y2, &ph2, &n2, &N2, &t2, &l2, &err) ||
         climate_run_span(&o->site, &dk, t2, y2, ph2, dt, span, &r, &err))
       printf("exchange %s: %s\n", oname, err.msg);
     else {
