@@ -56,6 +56,18 @@ int main(void) {
   CHECK(st.crossed == -1 && fabs(st.t - t_exp) < 1e-6 && st.v <= thr, "crossing at the exact time: %.6f sols (12.5), V %.4g <= %.4g",
         st.t / SOL, st.v, thr);
   CHECK_NEAR(st.ls, saren_orbit_ls(t_exp), 0.01, "Ls interpolated at the crossing");
+  /* the depth profile at the crossing time (between records): V(t, z) is linear in both,
+   * so the interpolant is exact between the file's depths; constant beyond them */
+  {
+    double zq[4] = {0.001, 0.01, 0.04, 0.2}, vq[4];
+    CHECK(src.profile && src.profile(src.self, 4, zq, vq, &err) == SAREN_OK, "file source has a depth profile");
+    double a = 1e-18 - 4e-20 * st.t / SOL;
+    double want[4] = {a * (1 + 0.005 / 0.01), a * (1 + 0.01 / 0.01), a * (1 + 0.04 / 0.01), a * (1 + 0.06 / 0.01)};
+    double worst = 0;
+    for (int k = 0; k < 4; k++) worst = fmax(worst, fabs(vq[k] / want[k] - 1));
+    CHECK(worst < 1e-12, "profile V(z) at 1, 10, 40, 200 mm at t = %.3f sols: worst rel. error %.2g (first and last clamped)",
+          st.t / SOL, worst);
+  }
   /* humid sols: even sols 0..12 reached 0.5 >= 0.4 -> sols 0,2,...,12 (7 sols), counted over [0, 12.5 sol] */
   double expect = 0;
   for (int s = 0; s <= 12; s += 2) expect += (s < 12 ? SOL : 0.5 * SOL);
