@@ -24,8 +24,8 @@
  * contact below the local free surface"). With dem.v_depth = profile (the default
  * when the V source has a profile: the climate, a climate output file) every
  * relaxation gives each grain the source's V at the depth of its centre below
- * the free surface of its cell (the top of the highest grain in the cell, glued
- * bed grains included), times dem.depth_scale; a contact's V is the geometric
+ * the free surface of its cell (the highest point of the grains over the cell,
+ * glued bed grains included), times dem.depth_scale; a contact's V is the geometric
  * mean of its two grains' (saren/dem.h, saren_world_set_grain_volumes), so it is
  * V at about the contact's depth where V(z) is smooth, and a dry grain makes a dry
  * contact. Depths are taken when the relaxation starts: a grain keeps its water
@@ -39,8 +39,9 @@
  *
  * View (outputs like table mode). Cells of width cell_grains * d_mean along x
  * form a saren_slope "view" in SITE-EQUIVALENT metres (strip lengths / scale):
- * zb = top of the glued bed at the cell centre, h = highest mobile grain top
- * in the cell - zb (0 if none), tracks and cover as in table mode. So x,
+ * zb = top of the glued bed at the cell centre, h = the highest point of the
+ * mobile grains over the cell (their disks' envelope across the cell's width) - zb
+ * (0 if none), tracks and cover as in table mode. So x,
  * thickness, RSL length, runout and the steepest slope are comparable with
  * table mode on the same profile (docs/season.md, "DEM mode").
  *

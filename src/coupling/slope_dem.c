@@ -153,7 +153,22 @@ static int cell_of(const saren_slope_dem *s, double x) {
   return c;
 }
 
-/* Free surface per cell and the view's h. */
+/* Raise top[c] of every cell that the disk (x, y, r) overlaps in x to the disk's
+ * highest point within the cell: y + r where the cell holds x, else y + sqrt(r^2 - d^2)
+ * with d the distance from x to the cell's nearer edge. (Taking only the cell of the
+ * centre left cells between the columns of a freshly settled wet deposit empty.) */
+static void raise_cells(const saren_slope_dem *s, double *top, double x, double y, double r) {
+  int ca = cell_of(s, x - r), cb = cell_of(s, x + r);
+  for (int c = ca; c <= cb; c++) {
+    double lo = c * s->cw, hi = lo + s->cw;
+    double d = x < lo ? lo - x : x > hi ? x - hi : 0.0;
+    if (d >= r) continue;
+    double t = y + sqrt(r * r - d * d);
+    if (isnan(top[c]) || t > top[c]) top[c] = t;
+  }
+}
+
+/* Free surface per cell (the envelope of the sand grains over the cell) and the view's h. */
 static void update_view(saren_slope_dem *s) {
   saren_grains g = saren_world_grains(s->w);
   int n = s->view.n;
@@ -161,9 +176,7 @@ static void update_view(saren_slope_dem *s) {
   for (int i = 0; i < g.n; i++) {
     if (g.fixed[i]) continue;
     if (g.x[i] < 0 || g.x[i] >= s->L) continue;
-    int c = cell_of(s, g.x[i]);
-    double top = g.y[i] + g.r[i];
-    if (isnan(s->surf[c]) || top > s->surf[c]) s->surf[c] = top;
+    raise_cells(s, s->surf, g.x[i], g.y[i], g.r[i]);
   }
   for (int c = 0; c < n; c++) {
     double h = isnan(s->surf[c]) ? 0.0 : s->surf[c] - s->bed_top[c];
@@ -285,14 +298,10 @@ static saren_status run_to_rest(saren_slope_dem *s, double t_max, int *at_rest, 
 void saren_slope_dem_grain_depths(const saren_slope_dem *s, double *depth) {
   saren_grains g = saren_world_grains(s->w);
   int n = s->view.n;
-  /* free surface per cell: the top of the highest grain (bed grains included) */
+  /* free surface per cell: the grains' envelope over the cell (bed grains included) */
   double *top = s->ctop;
   for (int c = 0; c < n; c++) top[c] = s->bed_top[c];
-  for (int i = 0; i < g.n; i++) {
-    int c = cell_of(s, g.x[i]);
-    double tp = g.y[i] + g.r[i];
-    if (tp > top[c]) top[c] = tp;
-  }
+  for (int i = 0; i < g.n; i++) raise_cells(s, top, g.x[i], g.y[i], g.r[i]);
   for (int i = 0; i < g.n; i++) {
     double d = top[cell_of(s, g.x[i])] - g.y[i];
     depth[i] = d > 0 ? d : 0.0;
