@@ -60,6 +60,11 @@ int main(void) {
   if (!s) return check_done();
   const saren_world *w = saren_slope_dem_world(s);
   saren_grains g = saren_world_grains(w);
+  /* the view of the freshly settled wet layer: a free surface over every cell of the
+   * incline (the grains stand in columns 1.1 d_max apart, wider than a cell), so the
+   * steepest sand slope is the incline's within the surface roughness */
+  double steep = saren_slope_dem_steepest(s, NULL);
+  CHECK(fabs(steep - INCLINE_DEG) < 6.0, "settled wet layer: steepest sand slope %.1f deg on the %.0f deg incline", steep, INCLINE_DEG);
   double *dep = malloc(sizeof(double) * (size_t)g.n), *want = malloc(sizeof(double) * (size_t)g.n);
   saren_slope_dem_grain_depths(s, dep);
   ramp_profile(NULL, g.n, dep, want, &err);
