@@ -4,8 +4,8 @@
  *
  * Jacobian structure: unknown nv·j + a depends on the unknowns of layers
  * j−1, j, j+1 only (diffusion and conduction couple neighbours; exchange,
- * skin temperature and the flat column couple unknowns of one layer), so the
- * half-bandwidths are mu = ml = 2·nv − 1 (7 with the flat column, 5 without).
+ * skin temperature and the flat column couple unknowns of one layer); the
+ * exact half-bandwidths are in band_widths() (at most 2·nv − 1).
  * CVODE's band DQ Jacobian needs mu + ml + 1 RHS calls per evaluation.
  *
  * Phase switches: root functions (column.c) with CVodeRootInit; at a root
@@ -134,6 +134,27 @@ static void accumulate(saren_climate *c) {
   if (CVodeGetNumNonlinSolvConvFails(c->cv, &v) == CV_SUCCESS) c->acc.nonlin_fails += v;
   if (CVodeGetNumGEvals(c->cv, &v) == CV_SUCCESS) c->acc.root_evals += v;
 }
+/* Exact half-bandwidths of the Jacobian for the interleaved unknowns (one layer:
+ * equilibrium T, m[, Tf]; kinetic T, rho, w[, Tf]; offsets between rows and the
+ * unknowns their RHS reads):
+ *  - equilibrium: the water flux between layers j and j+1 reads rho(T, m) of both
+ *    and D(T) of both, and the latent heat of layer j reads that flux, so row T_j
+ *    reaches m_{j+1} (offset nv + 1) and row m_j reaches T_{j-1} (offset -(nv + 1));
+ *  - kinetic: row rho_j reaches rho_{j+1}, T_{j+1} (offsets nv, nv - 1) and T_{j-1}
+ *    (through D(T) of the face, offset -(nv + 1)); T, w, T_flat rows reach at most
+ *    one layer (offset nv).
+ * The top layer's skin couples T_0, m_0 (or rho_0) and Tf_0 within nv - 1.
+ * Band and dense solvers give the same steps with these widths (docs/climate-numerics.md). */
+static void band_widths(const saren_climate *c, int *mu, int *ml) {
+  if (c->eq) {
+    *mu = c->nv + 1;
+    *ml = c->nv + 1;
+  } else {
+    *mu = c->nv;
+    *ml = c->nv + 1;
+  }
+}
+
 
 saren_status cv_setup(saren_climate *c, saren_error *err) {
   int n = c->n;
@@ -170,17 +191,20 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
   if (c->def.max_step > 0) CV_CHECK(CVodeSetMaxStep(c->cv, c->def.max_step));
   CV_CHECK(CVodeRootInit(c->cv, c->nroots, g_roots));
   CV_CHECK(CVodeSetNoInactiveRootWarn(c->cv));
-  int mu = 2 * c->nv - 1;
+  int mu, ml;
+  band_widths(c, &mu, &ml);
   if (mu > n - 1) mu = n - 1;
-  c->acc.mu = c->acc.ml = mu;
+  if (ml > n - 1) ml = n - 1;
+  c->acc.mu = mu;
+  c->acc.ml = ml;
   if (c->def.solver == SAREN_SOLVER_DENSE) {
     c->A = SUNDenseMatrix(n, n, c->sunctx);
     if (!c->A) return saren_fail(err, SAREN_ENOMEM, "climate: SUNDenseMatrix(%d) failed", n);
     c->LS = SUNLinSol_Dense(c->yv, c->A, c->sunctx);
     c->acc.mu = c->acc.ml = n - 1;
   } else {
-    c->A = SUNBandMatrix(n, mu, mu, c->sunctx);
-    if (!c->A) return saren_fail(err, SAREN_ENOMEM, "climate: SUNBandMatrix(%d, %d, %d) failed", n, mu, mu);
+    c->A = SUNBandMatrix(n, mu, ml, c->sunctx);
+    if (!c->A) return saren_fail(err, SAREN_ENOMEM, "climate: SUNBandMatrix(%d, %d, %d) failed", n, mu, ml);
     c->LS = SUNLinSol_Band(c->yv, c->A, c->sunctx);
   }
   if (!c->LS) return saren_fail(err, SAREN_ESOLVER, "climate: linear solver creation failed");
