@@ -335,6 +335,11 @@ int cmd_season(const cli_args *a) {
   saren_status st = SAREN_OK;
   saren_site site;
   saren_climate *clim = NULL;
+  {
+    /* the output's folder (runs/out/ is not in a fresh checkout), before the long part */
+    char msg[SAREN_STR_MAX + 64];
+    if (cli_ensure_parent_dir(c.output, msg, sizeof msg)) { saren_calib_free(&cal); return cli_error(a, msg); }
+  }
   int have_site = 0;
   double t_offset = 0; /* subtracted from times in the output: whole spin-up years */
   memset(&site, 0, sizeof site);

@@ -9,9 +9,10 @@ d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
 fail=0
 check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=$((fail+1)); fi; }
 "$mk" "$d/table.nc" || { echo "FAIL make_table"; exit 1; }
-out="$d/season.nc"
+# the output's folder does not exist yet (as runs/out/ in a fresh checkout): it is created
+out="$d/new/sub/season.nc"
 "$saren" season runs/season_ramp.ini calibration.table="$d/table.nc" run.output="$out" > "$d/log" 2>&1
-check "season (ramp) runs" "[ $? -eq 0 ] && [ -f '$out' ]"
+check "season (ramp) runs and writes into a new folder" "[ $? -eq 0 ] && [ -f '$out' ]"
 check "summary printed with a pulse list" "grep -q '^pulses' '$d/log' && grep -q 'pulse 1: Ls' '$d/log'"
 check "cf-check passes" "'$cf' '$out' > '$d/cf' 2>&1"
 cat "$d/cf"
