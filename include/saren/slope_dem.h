@@ -144,6 +144,8 @@ typedef struct saren_slope_dem_stats {
   double dt, t_c;         /* [s] */
   double solid_fraction;  /* 2D solid fraction of the settled deposit */
   double deposited;       /* site-equivalent volume of the inserted grains [m^3 per m] */
+  int v_by_depth;         /* the last season gave each grain V at its depth (saren_season_run_dem) */
+  double depth_scale;     /* def.depth_scale */
 } saren_slope_dem_stats;
 
 /* Build the strip and settle the sand at v_wet (no tracks). */
@@ -156,7 +158,8 @@ saren_status saren_slope_dem_relax(saren_slope_dem *s, double V, double t, int s
                                    saren_error *err);
 
 /* V per grain from a depth profile: vz(ctx, n, depth, v, err) fills v[i] = V [m^3]
- * at depth[i] [m] below the free surface (the V source's profile). */
+ * at depth[i] [m] below the free surface (the signature of saren_vsource.profile,
+ * which is passed with its self as ctx). */
 typedef saren_status (*saren_dem_vprofile)(void *ctx, int n, const double *depth, double *v, saren_error *err);
 
 /* As saren_slope_dem_relax, but each grain's V is vz at its depth (see "Bridge

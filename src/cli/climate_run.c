@@ -95,6 +95,11 @@ static void push_event(double **v, int *n, int *cap, double x) {
   (*v)[(*n)++] = x;
 }
 
+void climate_record_drying(year_record *rec, int p1, int q1, int p5, int q5, double ls) {
+  if (p1 == SAREN_PHASE_LIQUID && saren_phase_is_dry(q1)) push_event(&rec->ev1, &rec->ne1, &rec->cap1, ls);
+  if (p5 == SAREN_PHASE_LIQUID && saren_phase_is_dry(q5)) push_event(&rec->ev5, &rec->ne5, &rec->cap5, ls);
+}
+
 #include "climate/column.h" /* saren_climate_set_state */
 
 int climate_run_span(const saren_site *site, const saren_climate_def *def, double t0, const double *y,
@@ -123,8 +128,7 @@ int climate_run_span(const saren_site *site, const saren_climate_def *def, doubl
       if (saren_climate_advance_to_event(c, tt, &te, &kind, err) != SAREN_OK) { rc = 1; break; }
       if (kind != SAREN_EVENT_NONE) {
         int q1 = saren_climate_phase_at_depth(c, 0.01), q5 = saren_climate_phase_at_depth(c, 0.05);
-        if (p1 == SAREN_PHASE_LIQUID && saren_phase_is_dry(q1)) push_event(&rec->ev1, &rec->ne1, &rec->cap1, saren_climate_ls(c));
-        if (p5 == SAREN_PHASE_LIQUID && saren_phase_is_dry(q5)) push_event(&rec->ev5, &rec->ne5, &rec->cap5, saren_climate_ls(c));
+        climate_record_drying(rec, p1, q1, p5, q5, saren_climate_ls(c));
         p1 = q1;
         p5 = q5;
       }

@@ -33,7 +33,7 @@ typedef struct climate_opts {
 int climate_keys(climate_opts *o, saren_key *keys, int max);
 
 /* Record of one year: V at 1 and 5 cm every `dt`, and the Ls of the drying
- * (LIQUID -> ABSENT) events of the layers holding 1 and 5 cm. */
+ * (LIQUID -> ABSENT or RESIDUE) events of the layers holding 1 and 5 cm. */
 typedef struct year_record {
   int n;
   double *v1, *v5;
@@ -45,6 +45,10 @@ typedef struct year_record {
 } year_record;
 
 void year_record_free(year_record *r);
+
+/* Record the drying events of a phase change at Ls ls: the 1 cm (5 cm) layer went
+ * from LIQUID (p1, p5) to a dry phase (q1, q5). */
+void climate_record_drying(year_record *rec, int p1, int q1, int p5, int q5, double ls);
 
 /* Integrate [t0, t0 + span) from state (y, phase) (NULL: the def's initial
  * state), recording every dt. Returns 0 on success; err filled otherwise. */

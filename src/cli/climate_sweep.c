@@ -57,17 +57,6 @@ static int g_jac(double t, const double y[], double *dfdy, double dfdt[], void *
   return GSL_SUCCESS;
 }
 
-static void push(double **v, int *n, int *cap, double x) {
-  if (*n >= *cap) {
-    int nc = *cap ? 2 * *cap : 64;
-    double *p = realloc(*v, sizeof(double) * (size_t)nc);
-    if (!p) return;
-    *v = p;
-    *cap = nc;
-  }
-  (*v)[(*n)++] = x;
-}
-
 /* one GSL run; returns 0 on completion, 1 on error, 2 if capped */
 static int gsl_run(const saren_site *site, const saren_climate_def *def, double t0, const double *y0,
                    const signed char *ph0, double dt, double span, const gsl_odeiv2_step_type *T, double cap_s,
@@ -130,9 +119,7 @@ static int gsl_run(const saren_site *site, const saren_climate_def *def, double 
         if (saren_climate_apply_roots(c, y, dir, &kind, &layer)) {
           signed char after[256];
           saren_climate_profiles(c, NULL, NULL, NULL, after);
-          double ls = saren_orbit_ls(t);
-          if (before[j1] == SAREN_PHASE_LIQUID && saren_phase_is_dry(after[j1])) push(&rec->ev1, &rec->ne1, &rec->cap1, ls);
-          if (before[j5] == SAREN_PHASE_LIQUID && saren_phase_is_dry(after[j5])) push(&rec->ev5, &rec->ne5, &rec->cap5, ls);
+          climate_record_drying(rec, before[j1], after[j1], before[j5], after[j5], saren_orbit_ls(t));
           gsl_odeiv2_evolve_reset(e);
           gsl_odeiv2_step_reset(s);
         }
@@ -223,6 +210,26 @@ static int start_state(const climate_opts *o, const saren_climate_def *base, dou
   return 0;
 }
 
+/* A sweep row whose model differs from the reference's (grid, exchange model): its own
+ * start state from `base` (start_state), then the span with `run`; an error is printed
+ * in the row's place. */
+static void own_start_row(const climate_opts *o, const saren_climate_def *base, const saren_climate_def *run, double dt,
+                          double span, const year_record *ref, const char *name, const char *note) {
+  saren_error err = {0};
+  double *y = NULL, t0, ls0;
+  signed char *ph = NULL;
+  int n, N;
+  year_record r;
+  if (start_state(o, base, &y, &ph, &n, &N, &t0, &ls0, &err) || climate_run_span(&o->site, run, t0, y, ph, dt, span, &r, &err))
+    printf("%s: %s\n", name, err.msg);
+  else {
+    line(name, run->rtol, &r, ref, span, note);
+    year_record_free(&r);
+  }
+  free(y);
+  free(ph);
+}
+
 int climate_sweep(const cli_args *a, climate_opts *o) {
   saren_error err = {0};
   gsl_set_error_handler_off();
@@ -281,50 +288,23 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
    * (run with run.layers=64 for the error of the default 32-layer grid) */
   const int coarse[] = {(3 * o->def.layers) / 4, o->def.layers / 2};
   for (int k = 0; k < 2 && coarse[k] >= 3; k++) {
-    double *y2 = NULL, t2, l2;
-    signed char *ph2 = NULL;
-    int n2, N2;
-    year_record r;
     saren_climate_def dk = o->def;
     dk.layers = coarse[k];
+    dk.forcing = SAREN_FORCING_DIURNAL;
     char name[32];
     snprintf(name, sizeof name, "band-%d-layers", coarse[k]);
-    dk.forcing = SAREN_FORCING_DIURNAL;
-    if (start_state(o, &dk, &y2, &ph2, &n2, &N2, &t2, &l2, &err) ||
-        climate_run_span(&o->site, &dk, t2, y2, ph2, dt, span, &r, &err))
-      printf("%s: %s\n", name, err.msg);
-    else {
-      line(name, dk.rtol, &r, &ref, span, "(coarser grid, from its own spin-up)");
-      year_record_free(&r);
-    }
-    free(y2);
-    free(ph2);
+    own_start_row(o, &dk, &dk, dt, span, &ref, name, "(coarser grid, from its own spin-up)");
   }
   {
     /* the other exchange model, from its own start state, at the reference tolerance:
      * the difference of the two models (not a numerical error) */
     int other = o->def.exchange == SAREN_EXCHANGE_KINETIC ? SAREN_EXCHANGE_EQUILIBRIUM : SAREN_EXCHANGE_KINETIC;
-    const char *oname = other == SAREN_EXCHANGE_KINETIC ? "kinetic" : "equilibrium";
-    double *y2 = NULL, t2, l2;
-    signed char *ph2 = NULL;
-    int n2, N2;
-    year_record r;
-    saren_climate_def dk = dd;
-    dk.exchange = other;
+    saren_climate_def base = o->def, dk = dd;
+    base.exchange = dk.exchange = other;
     dk.rtol = o->bench_ref_rtol;
     dk.atol = o->bench_ref_rtol / 10;
-    saren_climate_def base = o->def;
-    base.exchange = other;
-    if (start_state(o, &base, &y2, &ph2, &n2, &N2, &t2, &l2, &err) ||
-        climate_run_span(&o->site, &dk, t2, y2, ph2, dt, span, &r, &err))
-      printf("exchange %s: %s\n", oname, err.msg);
-    else {
-      line(other == SAREN_EXCHANGE_KINETIC ? "kinetic-exch" : "equilib-exch", dk.rtol, &r, &ref, span,
-           "(the other exchange model, from its own spin-up)");
-      year_record_free(&r);
-    }
-    free(y2);
-    free(ph2);
+    own_start_row(o, &base, &dk, dt, span, &ref, other == SAREN_EXCHANGE_KINETIC ? "kinetic-exch" : "equilib-exch",
+                  "(the other exchange model, from its own spin-up)");
   }
   {
     year_record r;

@@ -72,7 +72,6 @@ static void progress_cb(double frac, const saren_vstate *st, void *ctx) {
 
 /* slope.model = dem: the strip, for the output's attributes (NULL in table mode) */
 static const saren_slope_dem *dem_out;
-static const saren_slope_dem_def *dem_out_def;
 
 static int write_output(const cli_args *a, const season_cfg *c, double t_offset, const char *config_text, const saren_vsource *src,
                         const saren_calib *cal, const saren_slope *s, const saren_season_out *o, const saren_pulse *p,
@@ -122,14 +121,14 @@ static int write_output(const cli_args *a, const season_cfg *c, double t_offset,
   W(saren_nc_att_text(nc, NULL, "slope_model", c->model == 1 ? "dem" : "table"));
   if (dem_out) { /* DEM mode (docs/season.md, "DEM mode") */
     saren_slope_dem_stats ds = saren_slope_dem_get_stats(dem_out);
-    const int by_depth = src->profile && dem_out_def->v_depth == SAREN_DEM_V_PROFILE;
+    const int by_depth = ds.v_by_depth;
     char note[512];
     snprintf(note, sizeof note, "scaled analogue: strip = site profile x dem_length_scale (angles kept); x, thickness, RSL length, runout, volumes are site-equivalent (strip / scale); %s; theta_c/theta_r variables are the calibration table's, the strip's angles are emergent (steepest_slope)",
              by_depth ? "each grain's bridge volume is V at its depth below the local free surface x dem_depth_scale, a contact's the geometric mean of its grains' (bridge_volume is V at the sensitive depth)"
                       : "one bridge volume (V at the sensitive depth) for every contact");
     W(saren_nc_att_text(nc, NULL, "dem_note", note));
     W(saren_nc_att_text(nc, NULL, "dem_v_depth", by_depth ? "profile" : "sensitive"));
-    W(saren_nc_att_double(nc, NULL, "dem_depth_scale", dem_out_def->depth_scale));
+    W(saren_nc_att_double(nc, NULL, "dem_depth_scale", ds.depth_scale));
     W(saren_nc_att_double(nc, NULL, "dem_length_scale", ds.scale));
     W(saren_nc_att_int(nc, NULL, "dem_grains_generated", ds.n_generated));
     W(saren_nc_att_int(nc, NULL, "dem_grains_final", ds.n_mobile));
@@ -425,7 +424,6 @@ int cmd_season(const cli_args *a) {
     st = dem ? saren_season_run_dem(&sd2, &src, &cal, dem, &o, cli_is_tty() ? progress_cb : NULL, NULL, &err) : SAREN_EINVAL;
     if (!st) st = saren_slope_dem_export(dem, &s, &err);
     dem_out = dem;
-    dem_out_def = &dem_def;
   } else {
     if (saren_slope_create(&s, &c.slope, &err)) goto fail;
     st = saren_season_run(&sd2, &src, &cal, &s, &o, cli_is_tty() ? progress_cb : NULL, NULL, &err);
@@ -458,8 +456,8 @@ int cmd_season(const cli_args *a) {
            ds.skipped, ds.sim_time, ds.cpu_time + ds.settle_cpu, ds.settle_cpu, all > 0 ? 100.0 * ds.mobile_sleeping / all : 0.0);
     double vlo, vhi;
     saren_slope_dem_v_range(dem, &vlo, &vhi);
-    if (src.profile && dem_def.v_depth == SAREN_DEM_V_PROFILE)
-      printf("  bridge volume by depth (x %g): grains' V %.3g to %.3g m^3 at the last relaxation\n", dem_def.depth_scale, vlo, vhi);
+    if (ds.v_by_depth)
+      printf("  bridge volume by depth (x %g): grains' V %.3g to %.3g m^3 at the last relaxation\n", ds.depth_scale, vlo, vhi);
     else
       printf("  one bridge volume for every contact: V at the sensitive depth\n");
   }

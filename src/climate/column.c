@@ -143,7 +143,7 @@ double col_rho_eq(const saren_climate *c, int j, const double *y) {
   col_layer s;
   col_layer_get(c, j, y, c->phase[j], &s);
   if (c->eq) return s.rho; /* the pore is at equilibrium by construction */
-  return rho_eq_of(c, c->phase[j] == SAREN_PHASE_RESIDUE ? SAREN_PHASE_ABSENT : c->phase[j], s.T, s.w, rho_sat_liq(s.T));
+  return rho_eq_of(c, c->phase[j], s.T, s.w, rho_sat_liq(s.T)); /* RESIDUE exists only in equilibrium */
 }
 
 double col_kex(const saren_climate *c, int j, const double *y, double p) {

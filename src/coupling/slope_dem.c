@@ -236,6 +236,7 @@ saren_slope_dem_stats saren_slope_dem_get_stats(const saren_slope_dem *s) {
   st.n_lost = ws.lost;
   st.dt = ws.dt;
   st.t_c = ws.t_c;
+  st.depth_scale = s->def.depth_scale;
   return st;
 }
 
@@ -333,15 +334,13 @@ saren_status saren_slope_dem_relax_profile(saren_slope_dem *s, saren_dem_vprofil
   for (int i = 0; i < g.n; i++) s->gdepth[i] *= s->def.depth_scale;
   saren_status st = vz(ctx, g.n, s->gdepth, s->gv, err);
   if (st) return st;
+  /* the world refuses a negative, NaN or too large V (naming the grain) */
+  if ((st = saren_world_set_grain_volumes(s->w, s->gv, err))) return st;
   double lo = INFINITY, hi = -INFINITY;
   for (int i = 0; i < g.n; i++) {
-    if (!(s->gv[i] >= 0) || !isfinite(s->gv[i]))
-      return saren_fail(err, SAREN_EINVAL, "slope dem: V profile gave %g m^3 at depth %g m (must be finite and >= 0)",
-                        s->gv[i], s->gdepth[i]);
     if (s->gv[i] < lo) lo = s->gv[i];
     if (s->gv[i] > hi) hi = s->gv[i];
   }
-  if ((st = saren_world_set_grain_volumes(s->w, s->gv, err))) return st;
   s->vmin = g.n ? lo : 0.0;
   s->vmax = g.n ? hi : 0.0;
   return relax_body(s, t, settle, flow, c0, err);
@@ -652,11 +651,6 @@ static saren_status dem_add_flow(saren_season_out *o, const saren_vstate *st, co
   return saren_season_add_flow(o, &ev, err);
 }
 
-static saren_status src_profile(void *ctx, int n, const double *depth, double *v, saren_error *err) {
-  saren_vsource *src = ctx;
-  return src->profile(src->self, n, depth, v, err);
-}
-
 saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *src, const saren_calib *cal,
                                   saren_slope_dem *dem, saren_season_out *out, saren_season_progress progress,
                                   void *progress_ctx, saren_error *err) {
@@ -674,8 +668,9 @@ saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *sr
   double vs = isnan(def->settle_v) ? st.v : def->settle_v;
   saren_dem_flow flow;
   const int by_depth = src->profile && dem->def.v_depth == SAREN_DEM_V_PROFILE;
+  dem->st.v_by_depth = by_depth;
   /* the initial settling at a given settle_v is uniform; otherwise as every later relaxation */
-  if (by_depth && isnan(def->settle_v)) s = saren_slope_dem_relax_profile(dem, src_profile, src, st.t, 1, &flow, err);
+  if (by_depth && isnan(def->settle_v)) s = saren_slope_dem_relax_profile(dem, src->profile, src->self, st.t, 1, &flow, err);
   else s = saren_slope_dem_relax(dem, vs, st.t, 1, &flow, err);
   if (s) return s;
   double tc = cal ? saren_calib_theta_c(cal, st.v) : NAN, tr = cal ? saren_calib_theta_r(cal, st.v) : NAN;
@@ -715,7 +710,7 @@ saren_status saren_season_run_dem(const saren_season_def *def, saren_vsource *sr
      * driest V this strip (unchanged since) has already stood at: wetter grains hold more */
     int drier = !(st.v >= v_floor);
     if ((event && (dem->def.relax_every || drier)) || inserted > 0) {
-      s = by_depth ? saren_slope_dem_relax_profile(dem, src_profile, src, st.t, 0, &flow, err)
+      s = by_depth ? saren_slope_dem_relax_profile(dem, src->profile, src->self, st.t, 0, &flow, err)
                    : saren_slope_dem_relax(dem, st.v, st.t, 0, &flow, err);
       if (s) return s;
       if (flow.moved > 0 && (s = dem_add_flow(out, &st, &flow, saren_slope_dem_view(dem)->rho_bulk, err))) return s;

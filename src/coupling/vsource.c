@@ -159,16 +159,24 @@ static saren_status file_query(void *self, saren_vstate *st, saren_error *err) {
   return SAREN_OK;
 }
 
+/* Depth z between the file's depths dep[j0], dep[j1] with weight w of j1 (linear;
+ * constant above the first and below the last depth). */
+static void depth_weights(const double *dep, int nd, double z, int *j0, int *j1, double *w) {
+  *j0 = *j1 = 0;
+  *w = 0;
+  if (nd > 1 && z > dep[0]) {
+    while (*j0 + 2 < nd && z > dep[*j0 + 1]) (*j0)++;
+    *j1 = *j0 + 1;
+    *w = (z - dep[*j0]) / (dep[*j1] - dep[*j0]);
+    if (*w > 1) *w = 1;
+  }
+}
+
 /* linear in depth between the file's depths (constant beyond them), linear in time */
 static double file_v_at(const file_src *f, int k, double wt, double z) {
-  int j0 = 0, j1 = 0;
-  double w = 0;
-  if (f->nd > 1 && z > f->dep[0]) {
-    while (j0 + 2 < f->nd && z > f->dep[j0 + 1]) j0++;
-    j1 = j0 + 1;
-    w = (z - f->dep[j0]) / (f->dep[j1] - f->dep[j0]);
-    if (w > 1) w = 1;
-  }
+  int j0, j1;
+  double w;
+  depth_weights(f->dep, f->nd, z, &j0, &j1, &w);
   const double *a = f->vall + (size_t)k * (size_t)f->nd;
   double va = a[j0] + w * (a[j1] - a[j0]);
   if (wt <= 0 || k >= f->nt - 1) return va;
@@ -275,37 +283,27 @@ saren_status saren_vsource_file(saren_vsource *src, const char *path, const char
   if ((st = read_2d(ncid, path, v_var, 0, nt, nd, &V, err)) ||
       (rh_var && *rh_var && (st = read_2d(ncid, path, rh_var, 1, nt, nd, &RH, err))))
     goto done;
-  f = calloc(1, sizeof *f);
-  if (!f || !(f->t = malloc(nt * sizeof(double))) || !(f->ls = malloc(nt * sizeof(double))) ||
-      !(f->v = malloc(nt * sizeof(double))) || !(f->humid = calloc(nt, 1))) {
-    st = saren_fail(err, SAREN_ENOMEM, "%s: out of memory", path);
-    goto done;
-  }
-  /* depth interpolation weights */
-  size_t j0 = 0, j1 = 0;
-  double w = 0;
-  if (nd > 1 && depth > dep[0]) {
-    while (j0 + 2 < nd && depth > dep[j0 + 1]) j0++;
-    j1 = j0 + 1;
-    w = (depth - dep[j0]) / (dep[j1] - dep[j0]);
-    if (w > 1) w = 1;
-  }
-  for (size_t i = 0; i < nt; i++) {
-    f->t[i] = t[i];
-    f->ls[i] = ls[i];
-    f->v[i] = V[i * nd + j0] + w * (V[i * nd + j1] - V[i * nd + j0]);
-    if (!isfinite(f->v[i]) || f->v[i] < 0) {
-      st = saren_fail(err, SAREN_EIO, "%s: %s at record %zu, depth %g m is %g (must be finite and >= 0)", path, v_var, i,
-                      depth, f->v[i]);
-      goto done;
-    }
-  }
   for (size_t i = 0; i < nt * nd; i++)
     if (!isfinite(V[i]) || V[i] < 0) {
       st = saren_fail(err, SAREN_EIO, "%s: %s at record %zu, depth %g m is %g (must be finite and >= 0)", path, v_var,
                       i / nd, dep[i % nd], V[i]);
       goto done;
     }
+  f = calloc(1, sizeof *f);
+  if (!f || !(f->t = malloc(nt * sizeof(double))) || !(f->ls = malloc(nt * sizeof(double))) ||
+      !(f->v = malloc(nt * sizeof(double))) || !(f->humid = calloc(nt, 1))) {
+    st = saren_fail(err, SAREN_ENOMEM, "%s: out of memory", path);
+    goto done;
+  }
+  /* V at the sensitive depth per record */
+  int j0, j1;
+  double w;
+  depth_weights(dep, (int)nd, depth, &j0, &j1, &w);
+  for (size_t i = 0; i < nt; i++) {
+    f->t[i] = t[i];
+    f->ls[i] = ls[i];
+    f->v[i] = V[i * nd + (size_t)j0] + w * (V[i * nd + (size_t)j1] - V[i * nd + (size_t)j0]);
+  }
   if (RH) {
     /* per-sol maximum of the surface RH (depth index 0); sols on the model axis */
     long s0 = (long)floor(t[0] / SAREN_MARS_SOL_S + 1e-9), s1 = (long)floor(t[nt - 1] / SAREN_MARS_SOL_S + 1e-9);
