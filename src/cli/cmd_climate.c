@@ -329,7 +329,10 @@ int climate_spun_state(const saren_site *site, const saren_climate_def *def, dou
   return 0;
 }
 
-int bench_climate(const cli_args *a) {
+int bench_climate(const cli_args *args) {
+  cli_args b = *args;
+  b.cmd = "bench climate"; /* help and error lines name the subcommand (as bench repose) */
+  const cli_args *a = &b;
   climate_opts o;
   saren_key keys[CLIMATE_MAX_KEYS];
   int nk = climate_keys(&o, keys, CLIMATE_MAX_KEYS);
