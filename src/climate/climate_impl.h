@@ -66,6 +66,9 @@ struct saren_climate {
   saren_climate_stats acc; /* counters summed over earlier re-initialisations */
   char cv_msg[200];        /* last message of CVODE's error handler */
   int last_event_layer;
+  /* forcing discontinuities (sunrise, sunset) ahead of the integrator: the next zero of
+   * the forcing's sun_g(t) after t is disc_t (INFINITY if there is none up to disc_end) */
+  double disc_t, disc_end;
 };
 
 /* column.c */

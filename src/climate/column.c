@@ -25,13 +25,14 @@
  * ρ(0) = min(ρ_atm, ρ_sat,ice(T_s)) at distance dz_0/2 (min rounded: (ρ_atm⁻³² + ρ_sat⁻³²)^(−1/32)). Bottom: zero vapour flux, heat flux G.
  *
  * Roots (2 per layer, + 1 for the volume threshold):
- *   g_2j   humidity: ABSENT: RH_l − DRH(T) (salt) | RH_l − RH_cap (capillary), RH_l = ρ/ρ_sat,liq(T) of the pore;
+ *   g_2j   humidity: ABSENT: min(RH_l − DRH(T), (T − T_e)/1 K) (salt) | RH_l − RH_cap (capillary; the same
+ *          min with the freezing point), RH_l = ρ/ρ_sat,liq(T) of the pore;
  *          LIQUID: ρ_eq/ρ_sat,liq − ERH (salt: the brine's a_w) | − RH_cap (capillary: the Kelvin factor),
  *          efflorescence when it falls through the threshold; FROZEN: 1
- *   g_2j+1 temperature: T − T_e (T_e the eutectic, or the capillary freezing point)
+ *   g_2j+1 temperature: T − T_e (T_e the eutectic, or the capillary freezing point); ABSENT: 1
  *   g_2N   V(z_th) − V_th
- *   g_2N+1 the forcing's discontinuities (sin of the sun's elevation: sunrise, sunset), so that
- *          CVODE restarts there instead of failing error tests on the jump */
+ * The forcing's discontinuities (zeros of sun_g(t): sunrise, sunset) are not roots: they
+ * depend on t alone and are CVODE stop times (cvode.c, next_discontinuity). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -420,7 +421,10 @@ static void thresholds(const saren_climate *c, double T, double *wet, double *dr
   }
 }
 
+#define ROOT_T_SCALE 1.0 /* K per unit of RH in the ABSENT layers' combined root (only its sign matters) */
+
 void col_roots(saren_climate *c, double t, const double *y, double *g) {
+  (void)t; /* the roots read the state only (the forcing's jumps are stop times, cvode.c) */
   const int N = c->N;
   const double Te = freeze_T(c);
   for (int j = 0; j < N; j++) {
@@ -431,10 +435,14 @@ void col_roots(saren_climate *c, double t, const double *y, double *g) {
     double wet, dry;
     thresholds(c, T, &wet, &dry);
     g[2 * j + 1] = T - Te;
-    /* below the freezing point a dry salt cannot deliquesce: its humidity root is
-     * switched off (the temperature root reports the crossing of T_e instead) */
-    if (ph == SAREN_PHASE_ABSENT) g[2 * j] = T >= Te ? s.rho / rsl - wet : 1.0;
-    else if (ph == SAREN_PHASE_LIQUID) {
+    /* below the freezing point a dry salt cannot deliquesce: an ABSENT layer wets when
+     * both RH - DRH and T - T_e are positive, i.e. when their minimum (continuous) rises
+     * through 0; its temperature root is off (crossing T_e alone changes nothing: these
+     * were ~17 000 empty root returns per year at Palikir) */
+    if (ph == SAREN_PHASE_ABSENT) {
+      g[2 * j] = fmin(s.rho / rsl - wet, (T - Te) / ROOT_T_SCALE);
+      g[2 * j + 1] = 1.0;
+    } else if (ph == SAREN_PHASE_LIQUID) {
       /* efflorescence / meniscus loss: the bridge's own equilibrium RH falls through the threshold */
       double req = c->eq ? s.rho : rho_eq_of(c, ph, T, s.w, rsl);
       g[2 * j] = req / rsl - dry;
@@ -445,11 +453,6 @@ void col_roots(saren_climate *c, double t, const double *y, double *g) {
     } else g[2 * j] = 1.0;
   }
   if (c->nroots > 2 * N) g[2 * N] = c->th_on ? volume_interp(c, y, c->th_depth) - c->th_v : 1.0;
-  if (c->nroots > 2 * N + 1) {
-    col_forcing_value fv;
-    col_force(c, t, &fv);
-    g[2 * N + 1] = fv.sun_g;
-  }
 }
 
 int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir, int *kind, int *layer) {
@@ -479,7 +482,8 @@ int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir,
       }
       double wet, dry;
       thresholds(c, T, &wet, &dry);
-      if (ph == SAREN_PHASE_ABSENT && T >= Te && (dH > 0 || rhl >= wet)) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }
+      /* ABSENT: its root is min(RH - DRH, T - T_e), so a rise through 0 means both are positive */
+      if (ph == SAREN_PHASE_ABSENT && (dH > 0 || (T >= Te && rhl >= wet))) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }
       else if (ph == SAREN_PHASE_LIQUID && ph0 == SAREN_PHASE_LIQUID && dH < 0) {
         /* efflorescence: the bridge's own water activity (its equilibrium RH) fell
          * through ERH; a fresh brine whose activity rises through ERH while it takes
@@ -652,6 +656,7 @@ void saren_climate_put_state(saren_climate *c, double t, const double *y) {
   memmove(c->y, y, sizeof(double) * (size_t)c->n);
   c->force_cached = 0;
   c->t = t;
+  c->disc_t = c->disc_end = -INFINITY; /* the jumps ahead are searched again from t */
   c->need_reinit = 1;
 }
 

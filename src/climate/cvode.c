@@ -11,10 +11,14 @@
  * Phase switches: root functions (column.c) with CVodeRootInit; at a root
  * CVodeGetRootInfo gives the direction, the phases are changed and the
  * integrator is restarted with CVodeReInit at the root (the RHS has changed
- * there: no smoothing). Non-negativity of w: CVodeSetConstraints (1.0 on w).
+ * there: no smoothing). The forcing's own jumps (sunrise, sunset) depend on t
+ * alone: they are found ahead of the integrator (next_discontinuity) and
+ * given to CVODE as its stop time, and the integrator restarts there. Non-negativity of w: CVodeSetConstraints (1.0 on w).
  * Every SUNDIALS call goes through CV_CHECK, which turns a negative flag into
  * one saren_error line with the call, the flag name and CVODE's message. */
 #include <cvode/cvode.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -259,7 +263,8 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->nv = (c->eq ? 2 : 3) + (c->p.flat_column ? 1 : 0);
   c->iF = c->p.flat_column ? c->nv - 1 : 0;
   c->n = c->N * c->nv;
-  c->nroots = 2 * c->N + 2;
+  c->nroots = 2 * c->N + 1; /* two per layer, the volume threshold */
+  c->disc_t = c->disc_end = -INFINITY;
   c->last_event_layer = -1;
   int N = c->N > 0 ? c->N : 1;
   c->zc = calloc((size_t)N, sizeof(double));
@@ -350,6 +355,69 @@ static void clamp_w(saren_climate *c) {
     if (c->y[c->nv * j + IW] < 0) c->y[c->nv * j + IW] = 0;
 }
 
+/* ---------------- forcing discontinuities ---------------- */
+
+/* The forcing jumps where its sun_g(t) changes sign (sunrise and sunset: the
+ * diffuse light and the direct beam on a slope facing the sun start there). A
+ * CVODE step across such a jump fails its error test until h is tiny (~12
+ * steps and ~15 error-test failures per crossing when the jump was a root
+ * function). Since sun_g depends on t alone, the next zero is found ahead of
+ * the integrator: sun_g is sampled every DISC_SCAN_DT from t, a sign change is
+ * refined with GSL's Brent solver, and the zero is CVODE's stop time. A
+ * sunrise-sunset pair closer than DISC_SCAN_DT (the sun grazing the horizon
+ * for a few minutes, at polar-night onset only) is integrated through like any
+ * other steep change. The forcing is called directly (not through the RHS's
+ * cache), so the search leaves the RHS's state alone. */
+#define DISC_SCAN_DT (SAREN_MARS_SOL_S / 96.0) /* 15 min: sunrise to sunset is > 1 h below 85 deg latitude */
+#define DISC_SCAN_SPAN SAREN_MARS_SOL_S        /* look one sol ahead at a time */
+#define DISC_TOL_S 1e-6                         /* the zero to a microsecond */
+
+static double disc_g(saren_climate *c, double t) {
+  col_forcing_value fv;
+  memset(&fv, 0, sizeof fv);
+  fv.sun_g = 1.0;
+  c->force(c->fctx, t, &fv);
+  return fv.sun_g;
+}
+
+static double disc_g_gsl(double t, void *p) { return disc_g(p, t); }
+
+/* next zero of sun_g in (t0, t0 + DISC_SCAN_SPAN]: c->disc_t (INFINITY if none), c->disc_end.
+ * A zero within DISC_TOL_S of t0 is the one just stopped at (the stop time is the lower end
+ * of its bracket): the search goes on past it. */
+static void next_discontinuity(saren_climate *c, double t0) {
+  c->disc_t = INFINITY;
+  c->disc_end = t0 + DISC_SCAN_SPAN;
+  double ta = t0, ga = disc_g(c, ta), tb = t0;
+  while (tb < c->disc_end) {
+    tb = fmin(ta + DISC_SCAN_DT, c->disc_end);
+    double gb = disc_g(c, tb);
+    if (ga == 1.0 && gb == 1.0) return; /* a forcing without jumps (tests): sun_g is identically 1 */
+    if (ga != 0.0 && (ga < 0) != (gb < 0)) {
+      gsl_function F = {disc_g_gsl, c};
+      gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+      double lo = ta, hi = tb;
+      if (s && gsl_root_fsolver_set(s, &F, ta, tb) == GSL_SUCCESS) {
+        for (int it = 0; it < 100; it++) {
+          if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS) break;
+          lo = gsl_root_fsolver_x_lower(s);
+          hi = gsl_root_fsolver_x_upper(s);
+          if (gsl_root_test_interval(lo, hi, DISC_TOL_S, 0.0) == GSL_SUCCESS) break;
+        }
+      }
+      if (s) gsl_root_fsolver_free(s);
+      if (lo > t0 + 2 * DISC_TOL_S) {
+        c->disc_t = lo; /* stop just before the sign change: the stretch up to it sees the old forcing only */
+        return;
+      }
+      tb = hi; /* the zero just stopped at */
+      gb = disc_g(c, tb);
+    }
+    ta = tb;
+    ga = gb;
+  }
+}
+
 static saren_status reinit(saren_climate *c, saren_error *err) {
   accumulate(c);
   /* interpolated output may undershoot the constraint w >= 0 by rounding */
@@ -378,6 +446,14 @@ saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, doub
   for (;;) {
     if (t_max <= c->t) return SAREN_OK;
     if (c->need_reinit && reinit(c, err) != SAREN_OK) return err ? err->status : SAREN_ESOLVER;
+    if (!(fmin(c->disc_t, c->disc_end) > c->t)) {
+      gsl_error_handler_t *old = gsl_set_error_handler_off();
+      next_discontinuity(c, c->t);
+      gsl_set_error_handler(old);
+    }
+    /* always a stop time ahead (CVODE keeps a stop time across re-initialisations and
+     * refuses one behind t): the next jump, or the end of the window searched */
+    CV_CHECK(CVodeSetStopTime(c->cv, fmin(c->disc_t, c->disc_end)));
     double tret = c->t;
     c->cv_msg[0] = '\0';
     int flag = CVode(c->cv, t_max, c->yv, &tret, CV_NORMAL);
@@ -409,6 +485,13 @@ saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, doub
     clamp_w(c);
     c->t = tret;
     if (t_event) *t_event = tret;
+    if (flag == CV_TSTOP_RETURN) {
+      if (tret == c->disc_t) {
+        c->need_reinit = 1; /* sunrise or sunset: the forcing jumps, restart the integrator */
+        c->acc.forcing_restarts++;
+      }
+      continue;
+    }
     if (flag != CV_ROOT_RETURN) return SAREN_OK;
     CV_CHECK(CVodeGetRootInfo(c->cv, c->rootsfound));
     c->acc.root_events++;
@@ -417,10 +500,6 @@ saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, doub
     if (changed) {
       c->acc.phase_switches += changed;
       c->need_reinit = 1;
-    }
-    if (c->rootsfound[2 * c->N + 1]) {
-      c->need_reinit = 1; /* sunrise or sunset: the forcing jumps, restart the integrator */
-      c->acc.forcing_restarts++;
     }
     int th = c->rootsfound[2 * c->N];
     if (th && c->th_on && kind == SAREN_EVENT_NONE) {
@@ -460,6 +539,7 @@ saren_status saren_climate_set_state(saren_climate *c, const double *y, const si
   (void)err;
   memmove(c->y, y, sizeof(double) * (size_t)(c->n + c->N));
   c->force_cached = 0; /* the forcing may have changed with the state (tests) */
+  c->disc_t = c->disc_end = -INFINITY;
   if (phase) memcpy(c->phase, phase, (size_t)c->N);
   else col_initial_phases(c);
   c->need_reinit = 1;
