@@ -24,7 +24,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
   o->bench_ref_rtol = 1e-8;
   o->bench_cap_s = 20.0;
   o->bench_sols = 67;
-  o->bench_atol_ratio = 0.1;
+  o->bench_atol_ratio = 10.0; /* the default run.atol / run.rtol */
   saren_climate_def *d = &o->def;
   const saren_key own[] = {
       {"run.output", SAREN_KEY_STRING, o->output, 0, 0, NULL, "", "output NetCDF file (default runs/out/climate_<site file name>.nc)", 0},
@@ -54,7 +54,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
       {"bench.check", SAREN_KEY_BOOL, &o->bench_check, 0, 1, NULL, "", "bench: compare with a tight reference run", 0},
       {"bench.ref_rtol", SAREN_KEY_DOUBLE, &o->bench_ref_rtol, 1e-12, 1e-4, NULL, "", "bench: rtol of the reference run", 0},
       {"bench.cap", SAREN_KEY_DOUBLE, &o->bench_cap_s, 1, 3600, NULL, "s", "sweep: wall-time cap of a GSL rkf45 run", 0},
-      {"bench.atol_ratio", SAREN_KEY_DOUBLE, &o->bench_atol_ratio, 1e-6, 1e6, NULL, "", "sweep: atol = ratio x rtol", 0},
+      {"bench.atol_ratio", SAREN_KEY_DOUBLE, &o->bench_atol_ratio, 1e-6, 1e6, NULL, "", "sweep: atol = ratio x rtol (default 10, as run.atol = 10 run.rtol)", 0},
       {"bench.sols", SAREN_KEY_INT, &o->bench_sols, 1, 2000, NULL, "sols", "sweep: length of each run", 0},
   };
   int nown = (int)(sizeof own / sizeof own[0]);

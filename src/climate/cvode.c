@@ -37,8 +37,9 @@ saren_climate_def saren_default_climate_def(void) {
   d.layers = 32;
   d.dz_top = 1e-3;
   d.depth = 1.0;
-  d.rtol = 1e-6;   /* docs/climate-numerics.md: equilibrium exchange, the cheapest run with < 1 % error in V at 1 and 5 cm (0.11 %, 0.70 %) */
-  d.atol = 1e-6;   /* = rtol (the sweep's bench.atol_ratio = 1: cheaper than rtol/10 and as accurate) */
+  d.rtol = 1e-6;   /* docs/climate-numerics.md: equilibrium exchange, < 1 % error in V at 1 and 5 cm (0.12 %, 0.16 %) */
+  d.atol = 1e-5;   /* = 10 rtol (the sweep's bench.atol_ratio = 10): 2.7e-11 kg m^-3 on the water, ~1e-4 of the pore
+                      vapour; 18 % fewer steps than atol = rtol with bridges, 31 % without, at the same error */
   d.max_step = SAREN_MARS_SOL_S / 24.0;
   d.max_steps = 500000;
   d.forcing = SAREN_FORCING_DIURNAL;
