@@ -31,7 +31,6 @@ int main(void) {
     CHECK(saren_site_load("climate/palikir.ini", 1, ov, &site, &err) == SAREN_OK, "palikir loads (%s)", err.msg);
     saren_climate_def d = saren_default_climate_def();
     d.rtol = 1e-5; /* one decade looser than the default: keeps the test to a few seconds */
-    d.atol = 1e-6;
     d.diffusivity *= 3;
     saren_climate *c = saren_climate_create(&site, &d, &err);
     CHECK(c != NULL, "column created (%s)", err.msg);
@@ -118,7 +117,6 @@ int main(void) {
     CHECK(saren_site_load("climate/palikir.ini", 2, ov, &site, &err) == SAREN_OK, "cold palikir loads (%s)", err.msg);
     saren_climate_def d = saren_default_climate_def();
     d.rtol = 1e-5;
-    d.atol = 1e-6;
     d.v_init = 1e-18;
     saren_climate *c = saren_climate_create(&site, &d, &err);
     CHECK(c != NULL, "cold column created (%s)", err.msg);
