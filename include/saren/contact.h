@@ -52,11 +52,17 @@ static inline double saren_willett_force(double R, double V, double gamma, doubl
 /* Rupture separation 2 S_c = (1 + phi/2) V^(1/3) [m], phi in radians. */
 static inline double saren_bridge_rupture(double V, double phi_rad) { return (1.0 + 0.5 * phi_rad) * cbrt(V); }
 
-/* Bridge force at surface separation gap = 2S (negative gap = overlap) with the cap. */
-static inline double saren_bridge_force(const saren_bridge_law *b, double R, double gap) {
+/* Bridge force [N] of volume V [m^3] at surface separation gap = 2S [m] (negative
+ * gap = overlap) with the law's cap s_min, liquid and contact angle (per-grain volumes). */
+static inline double saren_bridge_force_v(const saren_bridge_law *b, double V, double R, double gap) {
   double S = 0.5 * gap;
   if (S < b->s_min) S = b->s_min;
-  return saren_willett_force(R, b->volume, b->gamma, b->cos_phi, S);
+  return saren_willett_force(R, V, b->gamma, b->cos_phi, S);
+}
+
+/* Bridge force at surface separation gap = 2S with the law's own volume. */
+static inline double saren_bridge_force(const saren_bridge_law *b, double R, double gap) {
+  return saren_bridge_force_v(b, b->volume, R, gap);
 }
 
 /* Validity check V/R^3 < 1e-3; V < 0 or NaN refused. */

@@ -81,6 +81,11 @@ double col_rho_eq(const saren_climate *c, int j, const double *y);
 double col_kex(const saren_climate *c, int j, const double *y, double p);
 double col_stiffness_ratio(saren_climate *c);
 void col_layer_get(const saren_climate *c, int j, const double *y, int phase, col_layer *s);
+/* the forcing at t, uncached (col_rhs and the roots go through a cache of one time) */
+void col_force_at(const saren_climate *c, double t, col_forcing_value *fv);
+/* after the state or time was replaced: drop the forcing cache and the jumps found
+ * ahead, and re-initialise CVODE before the next step */
+void col_state_changed(saren_climate *c);
 
 /* cvode.c */
 saren_status cv_setup(saren_climate *c, saren_error *err);

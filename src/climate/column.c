@@ -263,14 +263,18 @@ static double solve_skin(double q_abs, double e_coef, double c_top, double T0) {
 /* The forcing at t, cached for the repeated calls at one time (the difference-quotient
  * Jacobian, the root functions): the site forcing depends on t alone; a change of
  * forcing parameters (tests) goes with saren_climate_set_state, which clears the cache. */
+void col_force_at(const saren_climate *c, double t, col_forcing_value *fv) {
+  memset(fv, 0, sizeof *fv);
+  fv->sun_g = 1.0;
+  c->force(c->fctx, t, fv);
+}
+
 static void col_force(saren_climate *c, double t, col_forcing_value *fv) {
   if (c->force_cached && t == c->force_t) {
     *fv = c->force_v;
     return;
   }
-  memset(fv, 0, sizeof *fv);
-  fv->sun_g = 1.0;
-  c->force(c->fctx, t, fv);
+  col_force_at(c, t, fv);
   c->force_v = *fv;
   c->force_t = t;
   c->force_cached = 1;
@@ -434,7 +438,7 @@ void col_roots(saren_climate *c, double t, const double *y, double *g) {
     double T = s.T, rsl = rho_sat_liq(T);
     double wet, dry;
     thresholds(c, T, &wet, &dry);
-    g[2 * j + 1] = T - Te;
+    g[2 * j + 1] = T - Te; /* LIQUID, FROZEN: freezing and melting */
     /* below the freezing point a dry salt cannot deliquesce: an ABSENT layer wets when
      * both RH - DRH and T - T_e are positive, i.e. when their minimum (continuous) rises
      * through 0; its temperature root is off (crossing T_e alone changes nothing: these
@@ -532,8 +536,7 @@ void col_initial_phases(saren_climate *c) {
 /* fastest linear rate of the column over the diurnal angular frequency */
 double col_stiffness_ratio(saren_climate *c) {
   col_forcing_value fv;
-  memset(&fv, 0, sizeof fv);
-  c->force(c->fctx, c->t, &fv);
+  col_force_at(c, c->t, &fv);
   double fast = 0;
   double dfac = c->p.porosity / c->p.tortuosity;
   for (int j = 0; j < c->N; j++) {
@@ -573,8 +576,7 @@ double saren_climate_rho_eq(const saren_climate *c, int j) { return col_rho_eq(c
 
 double saren_climate_kex(const saren_climate *c, int j) {
   col_forcing_value fv;
-  memset(&fv, 0, sizeof fv);
-  c->force(c->fctx, c->t, &fv);
+  col_force_at(c, c->t, &fv);
   return col_kex(c, j, c->y, fv.pressure);
 }
 
@@ -652,12 +654,16 @@ int saren_climate_rhs(saren_climate *c, double t, const double *y, double *ydot)
 int saren_climate_nroots(const saren_climate *c) { return c->nroots; }
 void saren_climate_roots(saren_climate *c, double t, const double *y, double *g) { col_roots(c, t, y, g); }
 
-void saren_climate_put_state(saren_climate *c, double t, const double *y) {
-  memmove(c->y, y, sizeof(double) * (size_t)c->n);
-  c->force_cached = 0;
-  c->t = t;
+void col_state_changed(saren_climate *c) {
+  c->force_cached = 0;                 /* the forcing may have changed with the state (tests) */
   c->disc_t = c->disc_end = -INFINITY; /* the jumps ahead are searched again from t */
   c->need_reinit = 1;
+}
+
+void saren_climate_put_state(saren_climate *c, double t, const double *y) {
+  memmove(c->y, y, sizeof(double) * (size_t)c->n);
+  c->t = t;
+  col_state_changed(c);
 }
 
 const char *saren_bridge_phase_name(int phase) {

@@ -13,7 +13,8 @@
  * integrator is restarted with CVodeReInit at the root (the RHS has changed
  * there: no smoothing). The forcing's own jumps (sunrise, sunset) depend on t
  * alone: they are found ahead of the integrator (next_discontinuity) and
- * given to CVODE as its stop time, and the integrator restarts there. Non-negativity of w: CVodeSetConstraints (1.0 on w).
+ * given to CVODE as its stop time, and the integrator restarts there.
+ * Non-negativity of w (kinetic exchange): CVodeSetConstraints (1.0 on w).
  * Every SUNDIALS call goes through CV_CHECK, which turns a negative flag into
  * one saren_error line with the call, the flag name and CVODE's message. */
 #include <cvode/cvode.h>
@@ -373,11 +374,9 @@ static void clamp_w(saren_climate *c) {
 #define DISC_SCAN_SPAN SAREN_MARS_SOL_S        /* look one sol ahead at a time */
 #define DISC_TOL_S 1e-6                         /* the zero to a microsecond */
 
-static double disc_g(saren_climate *c, double t) {
+static double disc_g(const saren_climate *c, double t) {
   col_forcing_value fv;
-  memset(&fv, 0, sizeof fv);
-  fv.sun_g = 1.0;
-  c->force(c->fctx, t, &fv);
+  col_force_at(c, t, &fv);
   return fv.sun_g;
 }
 
@@ -426,10 +425,9 @@ static saren_status reinit(saren_climate *c, saren_error *err) {
   memcpy(N_VGetArrayPointer(c->yv), c->y, sizeof(double) * (size_t)c->n);
   int any = set_constraint_mask(c);
   if (!c->cons_off) CV_CHECK(CVodeSetConstraints(c->cv, any ? c->cons : NULL));
-  double hlast = 0;
-  if (CVodeGetLastStep(c->cv, &hlast) != CV_SUCCESS || !(hlast > 0)) hlast = 0;
+  /* CVODE's own first step (CVodeSetInitStep with the last step or 0.1-10 s was tried:
+   * no gain, docs/climate-numerics.md) */
   CV_CHECK(CVodeReInit(c->cv, c->t, c->yv));
-  (void)hlast; /* CVodeSetInitStep(hlast) was tried: no gain (docs/climate-numerics.md) */
   c->acc.reinits++;
   c->need_reinit = 0;
   return SAREN_OK;
@@ -539,11 +537,9 @@ saren_status saren_climate_set_volume_threshold(saren_climate *c, double depth, 
 saren_status saren_climate_set_state(saren_climate *c, const double *y, const signed char *phase, saren_error *err) {
   (void)err;
   memmove(c->y, y, sizeof(double) * (size_t)(c->n + c->N));
-  c->force_cached = 0; /* the forcing may have changed with the state (tests) */
-  c->disc_t = c->disc_end = -INFINITY;
   if (phase) memcpy(c->phase, phase, (size_t)c->N);
   else col_initial_phases(c);
-  c->need_reinit = 1;
+  col_state_changed(c);
   return SAREN_OK;
 }
 

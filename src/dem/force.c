@@ -27,14 +27,6 @@ typedef struct contact_out {
   double fr;       /* rolling resistance (torque on i is +R fr) */
 } contact_out;
 
-/* Willett force with the s_min cap for bridge volume V at surface separation gap
- * (= saren_bridge_force with V in place of b->volume; same operations). */
-static inline double bridge_force(const saren_bridge_law *b, double V, double R, double gap) {
-  double S = 0.5 * gap;
-  if (S < b->s_min) S = b->s_min;
-  return saren_willett_force(R, V, b->gamma, b->cos_phi, S);
-}
-
 /* One contact. delta: overlap (may be negative if only bridged); R: effective
  * radius; vn, vt, vr: normal approach, slip and rolling speeds. History in
  * xi_t, xi_r, bridge. V, rupture: the contact's bridge volume and rupture
@@ -50,7 +42,7 @@ static FORCE_INLINE int contact_law(const saren_world *w, const int per_grain, d
     double fn = saren_normal_force(w->k, w->eta, delta, vn);
     o->ft = saren_capped_spring(w->kt, w->eta_t, w->def.mu * fn, vt, w->dt, xi_t);
     o->fr = saren_capped_spring(w->kt, w->eta_t, w->def.mu_r * fn, vr, w->dt, xi_r);
-    if (*bridge) fc = bridge_force(&w->bridge, V, R, -delta); /* overlapping: the s_min cap applies */
+    if (*bridge) fc = saren_bridge_force_v(&w->bridge, V, R, -delta); /* overlapping: the s_min cap applies */
     o->fn_total = fn - fc;
     return 1;
   }
@@ -59,7 +51,7 @@ static FORCE_INLINE int contact_law(const saren_world *w, const int per_grain, d
   if (*bridge) {
     double gap = -delta;
     if (gap < rupture) {
-      fc = bridge_force(&w->bridge, V, R, gap);
+      fc = saren_bridge_force_v(&w->bridge, V, R, gap);
       o->fn_total = -fc;
       o->ft = o->fr = 0.0;
       return 1;
