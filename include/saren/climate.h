@@ -45,6 +45,13 @@ typedef enum saren_climate_solver {
   SAREN_SOLVER_DENSE = 1 /* SUNDenseMatrix + SUNLinSol_Dense (comparison) */
 } saren_climate_solver;
 
+/* Whose vector, band-matrix and band-LU kernels CVODE runs on (the same
+ * arithmetic either way: docs/climate-numerics.md, "Speed"). */
+typedef enum saren_climate_linalg {
+  SAREN_LINALG_SAREN = 0,   /* src/climate/linalg.c, built with this project's -O2 (default) */
+  SAREN_LINALG_SUNDIALS = 1 /* the library's own (Debian's libsundials 6.4.1 is built unoptimised) */
+} saren_climate_linalg;
+
 /* Phase of the bridges of one layer (stored as a byte in NetCDF output). */
 typedef enum saren_bridge_phase {
   SAREN_PHASE_ABSENT = 0, /* no liquid: dry salt / no meniscus (residual water evaporates) */
@@ -89,6 +96,7 @@ typedef struct saren_climate_def {
   long max_steps;         /* CVODE steps allowed between two outputs/events */
   int forcing;            /* saren_climate_forcing */
   int solver;             /* saren_climate_solver */
+  int linalg;             /* saren_climate_linalg (band solver; the dense one is always the library's) */
   int flat_column;        /* 1: a flat column beside the slope gives the terrain IR (design §2); 0: T_flat = T_slope */
   double t_start;         /* model time of the initial state [s] (0: Ls = 0, midnight) */
   double t_init;          /* initial temperature [K]; NaN: annual-mean radiative equilibrium */

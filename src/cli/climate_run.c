@@ -21,6 +21,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
   o->bench_runs = 3;
   o->bench_mode = 0;
   o->bench_check = 1;
+  o->bench_baseline = 1;
   o->bench_ref_rtol = 1e-8;
   o->bench_cap_s = 20.0;
   o->bench_sols = 67;
@@ -34,6 +35,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
       {"run.rtol", SAREN_KEY_DOUBLE, &d->rtol, 1e-12, 1e-1, NULL, "", "CVODE relative tolerance (docs/climate-numerics.md)", 0},
       {"run.atol", SAREN_KEY_DOUBLE, &d->atol, 1e-14, 1e-1, NULL, "", "CVODE absolute tolerance, fraction of the scales 100 K (T) and phi rho_sat,ice(210 K) (water; docs/climate-numerics.md)", 0},
       {"run.solver", SAREN_KEY_ENUM, &d->solver, 0, 0, "band|dense", "", "linear solver of the Newton iteration", 0},
+      {"run.linalg", SAREN_KEY_ENUM, &d->linalg, 0, 0, "saren|sundials", "", "vector and band kernels: saren's (-O2) or the SUNDIALS library's (same arithmetic)", 0},
       {"run.layers", SAREN_KEY_INT, &d->layers, 3, 200, NULL, "", "number of layers (geometric grid)", 0},
       {"run.dz_top", SAREN_KEY_DOUBLE, &d->dz_top, 1e-5, 0.1, NULL, "m", "thickness of the top layer", 0},
       {"run.depth", SAREN_KEY_DOUBLE, &d->depth, 0.05, 20, NULL, "m", "depth of the column bottom (annual skin depth ~1 m)", 0},
@@ -52,6 +54,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
       {"bench.runs", SAREN_KEY_INT, &o->bench_runs, 1, 50, NULL, "", "bench: timed runs (the median is reported)", 0},
       {"bench.mode", SAREN_KEY_ENUM, &o->bench_mode, 0, 0, "time|sweep", "", "bench: time the default, or the tolerance/solver sweep of docs/climate-numerics.md", 0},
       {"bench.check", SAREN_KEY_BOOL, &o->bench_check, 0, 1, NULL, "", "bench: compare with a tight reference run", 0},
+      {"bench.baseline", SAREN_KEY_BOOL, &o->bench_baseline, 0, 1, NULL, "", "bench: time each run also with run.linalg=sundials (the baseline) and compare", 0},
       {"bench.ref_rtol", SAREN_KEY_DOUBLE, &o->bench_ref_rtol, 1e-12, 1e-4, NULL, "", "bench: rtol of the reference run", 0},
       {"bench.cap", SAREN_KEY_DOUBLE, &o->bench_cap_s, 1, 3600, NULL, "s", "sweep: wall-time cap of a GSL rkf45 run", 0},
       {"bench.atol_ratio", SAREN_KEY_DOUBLE, &o->bench_atol_ratio, 1e-6, 1e6, NULL, "", "sweep: atol = ratio x rtol (default 10, as run.atol = 10 run.rtol)", 0},
@@ -68,6 +71,7 @@ void year_record_free(year_record *r) {
   free(r->v5);
   free(r->ev1);
   free(r->ev5);
+  free(r->y_end);
   memset(r, 0, sizeof *r);
 }
 
@@ -140,6 +144,9 @@ int climate_run_span(const saren_site *site, const saren_climate_def *def, doubl
   rec->cpu_s = climate_cpu_now() - c0;
   rec->t_reached = saren_climate_time(c);
   rec->stats = saren_climate_get_stats(c);
+  rec->n_state = saren_climate_state_length(c);
+  rec->y_end = malloc(sizeof(double) * (size_t)rec->n_state);
+  if (rec->y_end) memcpy(rec->y_end, saren_climate_state(c), sizeof(double) * (size_t)rec->n_state);
   saren_climate_destroy(c);
   return rc;
 }

@@ -23,6 +23,7 @@ typedef struct climate_opts {
   int bench_runs;
   int bench_mode;     /* 0 time, 1 sweep */
   int bench_check;    /* 1: compare with a tight reference */
+  int bench_baseline; /* 1: also time each run with the library's kernels (run.linalg=sundials) */
   double bench_ref_rtol;
   double bench_cap_s; /* wall-time cap of a GSL rkf45 run */
   int bench_sols;     /* sweep: sols per run */
@@ -39,6 +40,8 @@ typedef struct year_record {
   double *v1, *v5;
   int ne1, ne5, cap1, cap5;
   double *ev1, *ev5; /* Ls of drying events */
+  double *y_end;     /* state at the end of the run (n_state unknowns) */
+  int n_state;
   double wall_s, cpu_s;
   double t_reached;  /* end of the run (GSL runs may stop at the wall-time cap) */
   saren_climate_stats stats;

@@ -367,16 +367,40 @@ int bench_climate(const cli_args *args) {
   const double t0 = SAREN_MARS_YEAR_S, dt = o.output_interval;
   year_record rec;
   memset(&rec, 0, sizeof rec);
+  /* the baseline: the same year on the library's own kernels, interleaved run by run so that
+   * both see the same machine load */
+  saren_climate_def db = o.def;
+  db.linalg = SAREN_LINALG_SUNDIALS;
+  int base = o.bench_baseline && o.def.linalg != SAREN_LINALG_SUNDIALS && o.def.solver == SAREN_SOLVER_BAND;
+  year_record brec;
+  memset(&brec, 0, sizeof brec);
+  double *bwalls = calloc((size_t)o.bench_runs, sizeof(double)), maxdiff = 0.0;
+  long bsteps = -1;
   for (int k = 0; k < o.bench_runs; k++) {
     year_record_free(&rec);
-    if (climate_run_year(&o.site, &o.def, t0, y, ph, dt, &rec, &err)) { rc = cli_error(a, err.msg); goto out; }
+    if (climate_run_year(&o.site, &o.def, t0, y, ph, dt, &rec, &err)) { rc = cli_error(a, err.msg); free(bwalls); goto out; }
     walls[k] = rec.wall_s;
     cpus[k] = rec.cpu_s;
     printf("run %d: %.3f s wall, %.3f s cpu, %ld steps, %ld RHS, %ld Jacobian-RHS, %ld Jacobians, %ld error-test fails, %ld nonlinear fails, %ld phase switches\n",
            k + 1, rec.wall_s, rec.cpu_s, rec.stats.steps, rec.stats.rhs_evals, rec.stats.rhs_evals_jac, rec.stats.jac_evals,
            rec.stats.err_test_fails, rec.stats.nonlin_fails, rec.stats.phase_switches);
     fflush(stdout);
+    if (!base) continue;
+    year_record_free(&brec);
+    if (climate_run_year(&o.site, &db, t0, y, ph, dt, &brec, &err)) { rc = cli_error(a, err.msg); free(bwalls); goto out; }
+    bwalls[k] = brec.wall_s;
+    bsteps = brec.stats.steps;
+    for (int i = 0; i < rec.n_state && i < brec.n_state; i++)
+      if (fabs(rec.y_end[i] - brec.y_end[i]) > maxdiff) maxdiff = fabs(rec.y_end[i] - brec.y_end[i]);
+    for (int i = 0; i < rec.n && i < brec.n; i++) {
+      if (fabs(rec.v1[i] - brec.v1[i]) > maxdiff) maxdiff = fabs(rec.v1[i] - brec.v1[i]);
+      if (fabs(rec.v5[i] - brec.v5[i]) > maxdiff) maxdiff = fabs(rec.v5[i] - brec.v5[i]);
+    }
+    printf("baseline %d (run.linalg=sundials): %.3f s wall, %.3f s cpu, %ld steps\n", k + 1, brec.wall_s, brec.cpu_s,
+           brec.stats.steps);
+    fflush(stdout);
   }
+  year_record_free(&brec);
   qsort(walls, (size_t)o.bench_runs, sizeof(double), cmp_double);
   qsort(cpus, (size_t)o.bench_runs, sizeof(double), cmp_double);
   double med = walls[o.bench_runs / 2], medc = cpus[o.bench_runs / 2];
@@ -388,6 +412,16 @@ int bench_climate(const cli_args *args) {
          "(wall > cpu means the core was shared)\n", o.site.name,
          o.def.forcing ? "sol-mean" : "diurnal", o.def.layers, o.def.solver ? "dense" : "band", o.def.rtol, o.def.atol,
          o.bench_runs, med, medc);
+  if (base) {
+    qsort(bwalls, (size_t)o.bench_runs, sizeof(double), cmp_double);
+    double bmed = o.bench_runs % 2 ? bwalls[o.bench_runs / 2]
+                                   : 0.5 * (bwalls[o.bench_runs / 2 - 1] + bwalls[o.bench_runs / 2]);
+    printf("baseline run.linalg=sundials (the library's kernels): median %.3f s wall; speed-up %.2fx; %s steps, "
+           "largest difference in the final state and the V samples %.3g (%s)\n",
+           bmed, bmed / med, bsteps == rec.stats.steps ? "same" : "different", maxdiff,
+           maxdiff == 0.0 && bsteps == rec.stats.steps ? "identical" : "NOT identical");
+  }
+  free(bwalls);
   if (o.bench_check) {
     saren_climate_def dr = o.def;
     dr.rtol = o.bench_ref_rtol;

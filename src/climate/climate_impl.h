@@ -87,6 +87,11 @@ void col_force_at(const saren_climate *c, double t, col_forcing_value *fv);
  * ahead, and re-initialise CVODE before the next step */
 void col_state_changed(saren_climate *c);
 
+/* linalg.c: optimised kernels behind SUNDIALS' own interfaces (same arithmetic) */
+void clim_fast_vector_ops(N_Vector v);           /* a serial vector (and its later clones) */
+void clim_fast_band_ops(SUNMatrix A);            /* a SUNBandMatrix (and its clones) */
+SUNLinearSolver clim_band_lu(SUNMatrix A, SUNContext ctx); /* direct band LU; NULL if A is not band */
+
 /* cvode.c */
 saren_status cv_setup(saren_climate *c, saren_error *err);
 void cv_free(saren_climate *c);

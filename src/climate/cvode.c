@@ -45,6 +45,7 @@ saren_climate_def saren_default_climate_def(void) {
   d.max_steps = 500000;
   d.forcing = SAREN_FORCING_DIURNAL;
   d.solver = SAREN_SOLVER_BAND;
+  d.linalg = SAREN_LINALG_SAREN;
   d.flat_column = 1;
   d.t_start = 0.0;
   d.t_init = NAN;
@@ -170,6 +171,8 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
   c->atolv = N_VNew_Serial(n, c->sunctx);
   c->cons = N_VNew_Serial(n, c->sunctx);
   if (!c->yv || !c->atolv || !c->cons) return saren_fail(err, SAREN_ENOMEM, "climate: N_VNew_Serial(%d) failed", n);
+  /* before CVodeInit clones yv for CVODE's own vectors, which inherit the ops */
+  if (c->def.linalg == SAREN_LINALG_SAREN) clim_fast_vector_ops(c->yv);
   double *y = N_VGetArrayPointer(c->yv), *a = N_VGetArrayPointer(c->atolv), *k = N_VGetArrayPointer(c->cons);
   /* absolute tolerances: atol times the scales 100 K, rho_sat,ice(210 K), w(V = 1e-18 m^3);
    * equilibrium exchange: m = phi rho + w on the vapour scale phi rho_sat,ice(210 K) */
@@ -211,7 +214,12 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
   } else {
     c->A = SUNBandMatrix(n, mu, ml, c->sunctx);
     if (!c->A) return saren_fail(err, SAREN_ENOMEM, "climate: SUNBandMatrix(%d, %d, %d) failed", n, mu, ml);
-    c->LS = SUNLinSol_Band(c->yv, c->A, c->sunctx);
+    if (c->def.linalg == SAREN_LINALG_SAREN) {
+      clim_fast_band_ops(c->A);
+      c->LS = clim_band_lu(c->A, c->sunctx);
+    } else {
+      c->LS = SUNLinSol_Band(c->yv, c->A, c->sunctx);
+    }
   }
   if (!c->LS) return saren_fail(err, SAREN_ESOLVER, "climate: linear solver creation failed");
   CVLS_CHECK(CVodeSetLinearSolver(c->cv, c->LS, c->A));
