@@ -441,6 +441,16 @@ int bench_climate(const cli_args *args) {
     printf("error against rtol %g (%.1f s): V at 1 cm %.3g %%, at 5 cm %.3g %% (of the annual maximum); drying-event Ls %.3g deg "
            "(%d + %d events in the reference, %d unmatched)\n",
            dr.rtol, ref.wall_s, 100 * e1, 100 * e5, els, ref.ne1, ref.ne5, mm);
+    if (m1 > 1e-22) {
+      /* a max-norm error can come from one marginal switch (a layer whose RH just reaches DRH
+       * wets in one run and not in the other): say how many samples carry it */
+      int b1 = 0, b5 = 0;
+      for (int i = 0; i < ref.n && i < rec.n; i++) {
+        if (fabs(rec.v1[i] - ref.v1[i]) > 0.01 * m1) b1++;
+        if (m5 > 0 && fabs(rec.v5[i] - ref.v5[i]) > 0.01 * m5) b5++;
+      }
+      printf("samples off by more than 1 %% of the maximum: %d at 1 cm, %d at 5 cm, of %d\n", b1, b5, ref.n);
+    }
   }
   year_record_free(&rec);
   printf("site_year_wall_s=%.4f\n", med);
