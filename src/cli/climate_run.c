@@ -35,6 +35,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
       {"run.rtol", SAREN_KEY_DOUBLE, &d->rtol, 1e-12, 1e-1, NULL, "", "CVODE relative tolerance (docs/climate-numerics.md)", 0},
       {"run.atol", SAREN_KEY_DOUBLE, &d->atol, 1e-14, 1e-1, NULL, "", "CVODE absolute tolerance, fraction of the scales 100 K (T) and phi rho_sat,ice(210 K) (water; docs/climate-numerics.md)", 0},
       {"run.solver", SAREN_KEY_ENUM, &d->solver, 0, 0, "band|dense", "", "linear solver of the Newton iteration", 0},
+      {"run.tangent_roots", SAREN_KEY_BOOL, &d->tangent_roots, 0, 1, NULL, "", "stop at extrema of RH - DRH (ERH) near 0: no brief crossing inside one step is missed", 0},
       {"run.linalg", SAREN_KEY_ENUM, &d->linalg, 0, 0, "saren|sundials", "", "vector and band kernels: saren's (-O2) or the SUNDIALS library's (same arithmetic)", 0},
       {"run.layers", SAREN_KEY_INT, &d->layers, 3, 200, NULL, "", "number of layers (geometric grid)", 0},
       {"run.dz_top", SAREN_KEY_DOUBLE, &d->dz_top, 1e-5, 0.1, NULL, "m", "thickness of the top layer", 0},
@@ -151,6 +152,10 @@ int climate_run_span(const saren_site *site, const saren_climate_def *def, doubl
   return rc;
 }
 
+/* deg of Ls: under half the shortest sol in Ls (~0.44 deg near aphelion), so an
+ * event is never paired with the next sol's */
+#define EVENT_MATCH_LS 0.2
+
 static double ls_diff(double a, double b) {
   double d = fmod(a - b + 540.0, 360.0) - 180.0;
   return fabs(d);
@@ -171,19 +176,29 @@ void climate_compare(const year_record *rec, const year_record *ref, double *ev1
   }
   *ev1 = m1 > 0 ? e1 / m1 : e1;
   *ev5 = m5 > 0 ? e5 / m5 : e5;
+  /* events pair up when they lie within EVENT_MATCH_LS of each other; the rest are
+   * unmatched (a switch that happens in one run only), not timing errors */
   double worst = 0;
   const double *A[2] = {rec->ev1, rec->ev5}, *B[2] = {ref->ev1, ref->ev5};
   int na[2] = {rec->ne1, rec->ne5}, nb[2] = {ref->ne1, ref->ne5};
   int mism = 0;
   for (int k = 0; k < 2; k++) {
-    mism += abs(na[k] - nb[k]);
     for (int i = 0; i < nb[k]; i++) {
       double best = 1e9;
       for (int m = 0; m < na[k]; m++) {
         double dd = ls_diff(A[k][m], B[k][i]);
         if (dd < best) best = dd;
       }
-      if (na[k] > 0 && best > worst) worst = best;
+      if (best <= EVENT_MATCH_LS) {
+        if (best > worst) worst = best;
+      } else {
+        mism++;
+      }
+    }
+    for (int m = 0; m < na[k]; m++) { /* events of rec without a reference partner */
+      int found = 0;
+      for (int i = 0; i < nb[k] && !found; i++) found = ls_diff(A[k][m], B[k][i]) <= EVENT_MATCH_LS;
+      if (!found) mism++;
     }
   }
   *els = worst;

@@ -65,7 +65,8 @@ double climate_wall_now(void);
 int climate_layer_of_depth(const saren_climate *c, double z);
 
 /* Errors of rec against ref: max |V - V_ref| / max V_ref at 1 and 5 cm, max |ΔLs|
- * of the drying events (matched by nearest), count mismatch. */
+ * of the drying events paired within 0.2 deg of Ls (under half a sol), and the
+ * events of either run without a partner (switches that happen in one run only). */
 void climate_compare(const year_record *rec, const year_record *ref, double *ev1, double *ev5, double *els,
                      int *nmismatch);
 

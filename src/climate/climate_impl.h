@@ -55,14 +55,17 @@ struct saren_climate {
   /* CVODE */
   SUNContext sunctx;
   void *cv;
-  N_Vector yv, atolv, cons;
+  N_Vector yv, atolv, cons, ydotv; /* ydotv wraps ydot */
   SUNMatrix A;
   SUNLinearSolver LS;
   int need_reinit;
   int cons_off;      /* constraints switched off for one stretch after a constraint failure */
   int nroots;
+  int tangent;       /* tangency roots on (def.tangent_roots with equilibrium exchange) */
   int *rootsfound;
   double *ytmp;
+  double *ydot;      /* y' for the tangency roots (length n) */
+  double *tan_quiet; /* per tangency slot (2N): quiet until this time [s] */
   saren_climate_stats acc; /* counters summed over earlier re-initialisations */
   char cv_msg[200];        /* last message of CVODE's error handler */
   int last_event_layer;
@@ -74,6 +77,25 @@ struct saren_climate {
 /* column.c */
 void col_rhs(saren_climate *c, double t, const double *y, double *ydot);
 void col_roots(saren_climate *c, double t, const double *y, double *g);
+/* Tangency roots (with def.tangent_roots): slots 2N+1+j, the rate of layer j's
+ * humidity root where it is within TANGENCY_NEAR of 0 (ABSENT: its maximum, LIQUID:
+ * its minimum); slots 3N+1+j, the rate of T - T_e within TANGENCY_NEAR_T of it
+ * (LIQUID: its minimum, FROZEN: its maximum); each signed to fall through 0 at that
+ * extremum, 1 elsewhere. They stop the integrator where a crossing and its return
+ * inside one step would be stepped over. col_tangency_near tells whether any slot
+ * is live (from g's first 2N slots), i.e. whether y' is needed. */
+#define TANGENCY_NEAR 0.05 /* RH units (or K for the T branch of an ABSENT root) */
+#define TANGENCY_NEAR_T 1.0 /* K */
+#define TANGENCY_DT 1.0    /* s: difference quotient along y' */
+#define TANGENCY_QUIET 60.0 /* s: a slot stays at -1 after its root (see col_tangency_quiet) */
+int col_tangency_near(const saren_climate *c, const double *g);
+void col_tangency_roots(saren_climate *c, double t, const double *y, const double *ydot, double *g);
+/* After a return at tangency roots (found: CVodeGetRootInfo): those slots read -1
+ * for TANGENCY_QUIET s. At the extremum the rate is 0 to rounding, and its sign
+ * noise would otherwise return the same root again and again (seen in the first
+ * milliseconds of a kinetic-exchange run); -1 -> rate afterwards is a rise, which
+ * is not counted. A function of t and y only, as CVODE's root search needs. */
+void col_tangency_quiet(saren_climate *c, double t, const int *found);
 double col_surface_temperature(saren_climate *c, double t, const double *y);
 saren_status col_setup_grid(saren_climate *c, saren_error *err);
 void col_initial_phases(saren_climate *c);

@@ -33,6 +33,7 @@
  *   g_2N   V(z_th) − V_th
  * The forcing's discontinuities (zeros of sun_g(t): sunrise, sunset) are not roots: they
  * depend on t alone and are CVODE stop times (cvode.c, next_discontinuity). */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -427,36 +428,101 @@ static void thresholds(const saren_climate *c, double T, double *wet, double *dr
 
 #define ROOT_T_SCALE 1.0 /* K per unit of RH in the ABSENT layers' combined root (only its sign matters) */
 
+/* the humidity root of layer j in phase ph (slot 2j): ABSENT: min(RH - DRH, (T - T_e)/1 K),
+ * rising through 0 when both are positive; LIQUID: the bridge's own equilibrium RH
+ * minus ERH, falling through 0 at efflorescence; NAN in other phases */
+static double humidity_root(const saren_climate *c, int j, int ph, const double *y) {
+  if (ph != SAREN_PHASE_ABSENT && ph != SAREN_PHASE_LIQUID) return NAN;
+  col_layer s;
+  col_layer_get(c, j, y, ph, &s);
+  double T = s.T, rsl = rho_sat_liq(T);
+  double wet, dry;
+  thresholds(c, T, &wet, &dry);
+  if (ph == SAREN_PHASE_ABSENT) return fmin(s.rho / rsl - wet, (T - freeze_T(c)) / ROOT_T_SCALE);
+  double req = c->eq ? s.rho : rho_eq_of(c, ph, T, s.w, rsl);
+  return req / rsl - dry;
+}
+
 void col_roots(saren_climate *c, double t, const double *y, double *g) {
   (void)t; /* the roots read the state only (the forcing's jumps are stop times, cvode.c) */
   const int N = c->N;
   const double Te = freeze_T(c);
   for (int j = 0; j < N; j++) {
     int ph = c->phase[j];
-    col_layer s;
-    col_layer_get(c, j, y, ph, &s);
-    double T = s.T, rsl = rho_sat_liq(T);
-    double wet, dry;
-    thresholds(c, T, &wet, &dry);
-    g[2 * j + 1] = T - Te; /* LIQUID, FROZEN: freezing and melting */
+    g[2 * j + 1] = y[c->nv * j + IT] - Te; /* LIQUID, FROZEN: freezing and melting */
     /* below the freezing point a dry salt cannot deliquesce: an ABSENT layer wets when
      * both RH - DRH and T - T_e are positive, i.e. when their minimum (continuous) rises
      * through 0; its temperature root is off (crossing T_e alone changes nothing: these
      * were ~17 000 empty root returns per year at Palikir) */
     if (ph == SAREN_PHASE_ABSENT) {
-      g[2 * j] = fmin(s.rho / rsl - wet, (T - Te) / ROOT_T_SCALE);
+      g[2 * j] = humidity_root(c, j, ph, y);
       g[2 * j + 1] = 1.0;
     } else if (ph == SAREN_PHASE_LIQUID) {
-      /* efflorescence / meniscus loss: the bridge's own equilibrium RH falls through the threshold */
-      double req = c->eq ? s.rho : rho_eq_of(c, ph, T, s.w, rsl);
-      g[2 * j] = req / rsl - dry;
+      g[2 * j] = humidity_root(c, j, ph, y);
     } else if (ph == SAREN_PHASE_RESIDUE) {
       /* residue dried (w -> 0), or water back to the efflorescence amount (-> LIQUID) */
+      col_layer s;
+      col_layer_get(c, j, y, ph, &s);
       g[2 * j] = s.w / c->w_eps;
       g[2 * j + 1] = s.w / c->w_eps - 1.0;
     } else g[2 * j] = 1.0;
   }
   if (c->nroots > 2 * N) g[2 * N] = c->th_on ? volume_interp(c, y, c->th_depth) - c->th_v : 1.0;
+  if (c->nroots > 2 * N + 1)
+    for (int j = 0; j < 2 * N; j++) g[2 * N + 1 + j] = 1.0; /* tangency slots: col_tangency_roots */
+}
+
+/* which tangency slots of layer j are live: 1 the humidity root's, 2 the temperature root's */
+static int tangency_live(const saren_climate *c, int j, const double *g) {
+  int ph = c->phase[j], live = 0;
+  if ((ph == SAREN_PHASE_ABSENT && g[2 * j] > -TANGENCY_NEAR) || (ph == SAREN_PHASE_LIQUID && g[2 * j] < TANGENCY_NEAR))
+    live |= 1;
+  if ((ph == SAREN_PHASE_LIQUID || ph == SAREN_PHASE_FROZEN) && fabs(g[2 * j + 1]) < TANGENCY_NEAR_T) live |= 2;
+  return live;
+}
+
+int col_tangency_near(const saren_climate *c, const double *g) {
+  for (int j = 0; j < c->N; j++)
+    if (tangency_live(c, j, g)) return 1;
+  return 0;
+}
+
+void col_tangency_quiet(saren_climate *c, double t, const int *found) {
+  for (int k = 0; k < 2 * c->N; k++)
+    if (found[2 * c->N + 1 + k]) c->tan_quiet[k] = t + TANGENCY_QUIET;
+}
+
+void col_tangency_roots(saren_climate *c, double t, const double *y, const double *ydot, double *g) {
+  const int N = c->N, nv = c->nv;
+  double *yt = c->ytmp;
+  memcpy(yt, y, sizeof(double) * (size_t)c->n);
+  for (int j = 0; j < N; j++) {
+    int ph = c->phase[j], live = tangency_live(c, j, g);
+    /* T - T_e: at a minimum of a LIQUID layer's (it may freeze), a maximum of a FROZEN one's */
+    if ((live & 2) && !(t < c->tan_quiet[N + j])) {
+      double dT = ydot[nv * j + IT];
+      double gx = ph == SAREN_PHASE_FROZEN ? dT : -dT;
+      g[3 * N + 1 + j] = gx != 0.0 ? gx : -DBL_MIN; /* exact 0 at the extremum: see below */
+    } else if (t < c->tan_quiet[N + j]) {
+      g[3 * N + 1 + j] = -1.0;
+    }
+    if (t < c->tan_quiet[j]) { /* just past this slot's extremum: quiet (see col_tangency_quiet) */
+      g[2 * N + 1 + j] = -1.0;
+      continue;
+    }
+    if (!(live & 1)) continue;
+    double h = g[2 * j];
+    /* dh/dt along the solution: a difference quotient of the layer's root over
+     * TANGENCY_DT seconds of y' (the layer's root reads its own unknowns only) */
+    for (int a = 0; a < nv; a++) yt[nv * j + a] = y[nv * j + a] + TANGENCY_DT * ydot[nv * j + a];
+    double rate = (humidity_root(c, j, ph, yt) - h) / TANGENCY_DT;
+    for (int a = 0; a < nv; a++) yt[nv * j + a] = y[nv * j + a];
+    /* falls through 0 at a maximum of an ABSENT layer's root, at a minimum of a LIQUID one's;
+     * at the extremum itself the quotient can be exactly 0 over a few ulps of t, which
+     * CVODE refuses as a root "at and very near" the last one: count it as past the extremum */
+    double gx = ph == SAREN_PHASE_ABSENT ? rate : -rate;
+    g[2 * N + 1 + j] = gx != 0.0 ? gx : -DBL_MIN;
+  }
 }
 
 int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir, int *kind, int *layer) {
@@ -471,6 +537,12 @@ int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir,
     col_layer_get(c, j, y, ph0, &s);
     double T = s.T, rhl = s.rho / rho_sat_liq(T);
     int dH = dir ? dir[2 * j] : 0, dT = dir ? dir[2 * j + 1] : 0;
+    /* a tangency root (the layer's humidity root at an extremum, slot 2N + 1 + j) stops
+     * the integrator where a double crossing inside one step would be missed: an ABSENT
+     * layer with RH above DRH there wets by the state test below, a LIQUID one below ERH
+     * effloresces; at a tangency root of T - T_e (slot 3N + 1 + j) the state tests with
+     * dT == 0 freeze or melt the layer */
+    int tangent = dir && c->nroots > 2 * N + 1 && dir[2 * N + 1 + j] != 0;
     if (ph == SAREN_PHASE_RESIDUE) {
       if (dT > 0) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }
       else if (dH < 0) ph = SAREN_PHASE_ABSENT; /* its water is gone: no bridge event */
@@ -488,7 +560,8 @@ int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir,
       thresholds(c, T, &wet, &dry);
       /* ABSENT: its root is min(RH - DRH, T - T_e), so a rise through 0 means both are positive */
       if (ph == SAREN_PHASE_ABSENT && (dH > 0 || (T >= Te && rhl >= wet))) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }
-      else if (ph == SAREN_PHASE_LIQUID && ph0 == SAREN_PHASE_LIQUID && dH < 0) {
+      else if (ph == SAREN_PHASE_LIQUID && ph0 == SAREN_PHASE_LIQUID &&
+               (dH < 0 || (tangent && humidity_root(c, j, ph, y) < 0))) {
         /* efflorescence: the bridge's own water activity (its equilibrium RH) fell
          * through ERH; a fresh brine whose activity rises through ERH while it takes
          * up water does not effloresce (direction of the root). With equilibrium

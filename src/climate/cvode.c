@@ -47,6 +47,7 @@ saren_climate_def saren_default_climate_def(void) {
   d.solver = SAREN_SOLVER_BAND;
   d.linalg = SAREN_LINALG_SAREN;
   d.flat_column = 1;
+  d.tangent_roots = 1;
   d.t_start = 0.0;
   d.t_init = NAN;
   d.v_init = 0.0;
@@ -120,9 +121,27 @@ static int f_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   return 0;
 }
 
+/* y'(t) for the tangency roots: CVODE's interpolant within its last step (the root
+ * search happens there), the RHS itself before the first step of a (re)start or
+ * outside that step */
+static void root_ydot(saren_climate *c, double t, const double *y) {
+  long nst = 0;
+  double tn = 0, hu = 0;
+  int inside = CVodeGetNumSteps(c->cv, &nst) == CV_SUCCESS && nst > 0 &&
+               CVodeGetCurrentTime(c->cv, &tn) == CV_SUCCESS && CVodeGetLastStep(c->cv, &hu) == CV_SUCCESS &&
+               t <= tn && t >= tn - hu;
+  if (inside && CVodeGetDky(c->cv, t, 1, c->ydotv) == CV_SUCCESS) return;
+  col_rhs(c, t, y, c->ydot);
+}
+
 static int g_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user) {
   saren_climate *c = user;
-  col_roots(c, t, N_VGetArrayPointer(y), g);
+  const double *yd = N_VGetArrayPointer(y);
+  col_roots(c, t, yd, g);
+  if (c->tangent && col_tangency_near(c, g)) {
+    root_ydot(c, t, yd);
+    col_tangency_roots(c, t, yd, c->ydot, g);
+  }
   return 0;
 }
 
@@ -170,7 +189,8 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
   c->yv = N_VNew_Serial(n, c->sunctx);
   c->atolv = N_VNew_Serial(n, c->sunctx);
   c->cons = N_VNew_Serial(n, c->sunctx);
-  if (!c->yv || !c->atolv || !c->cons) return saren_fail(err, SAREN_ENOMEM, "climate: N_VNew_Serial(%d) failed", n);
+  c->ydotv = N_VMake_Serial(n, c->ydot, c->sunctx); /* wraps c->ydot */
+  if (!c->yv || !c->atolv || !c->cons || !c->ydotv) return saren_fail(err, SAREN_ENOMEM, "climate: N_VNew_Serial(%d) failed", n);
   /* before CVodeInit clones yv for CVODE's own vectors, which inherit the ops */
   if (c->def.linalg == SAREN_LINALG_SAREN) clim_fast_vector_ops(c->yv);
   double *y = N_VGetArrayPointer(c->yv), *a = N_VGetArrayPointer(c->atolv), *k = N_VGetArrayPointer(c->cons);
@@ -199,6 +219,12 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
   CV_CHECK(CVodeSetMaxConvFails(c->cv, 50));
   if (c->def.max_step > 0) CV_CHECK(CVodeSetMaxStep(c->cv, c->def.max_step));
   CV_CHECK(CVodeRootInit(c->cv, c->nroots, g_roots));
+  if (c->tangent) {
+    /* the tangency roots count only where they fall through 0 (the extremum that matters) */
+    int *dirs = c->rootsfound; /* scratch until the first CVodeGetRootInfo */
+    for (int k = 0; k < c->nroots; k++) dirs[k] = k > 2 * c->N ? -1 : 0;
+    CV_CHECK(CVodeSetRootDirection(c->cv, dirs));
+  }
   CV_CHECK(CVodeSetNoInactiveRootWarn(c->cv));
   int mu, ml;
   band_widths(c, &mu, &ml);
@@ -234,10 +260,11 @@ void cv_free(saren_climate *c) {
   if (c->yv) N_VDestroy(c->yv);
   if (c->atolv) N_VDestroy(c->atolv);
   if (c->cons) N_VDestroy(c->cons);
+  if (c->ydotv) N_VDestroy(c->ydotv);
   if (c->sunctx) SUNContext_Free(&c->sunctx);
   c->LS = NULL;
   c->A = NULL;
-  c->yv = c->atolv = c->cons = NULL;
+  c->yv = c->atolv = c->cons = c->ydotv = NULL;
 }
 
 /* ---------------- create / destroy ---------------- */
@@ -273,7 +300,11 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->nv = (c->eq ? 2 : 3) + (c->p.flat_column ? 1 : 0);
   c->iF = c->p.flat_column ? c->nv - 1 : 0;
   c->n = c->N * c->nv;
-  c->nroots = 2 * c->N + 1; /* two per layer, the volume threshold */
+  /* two per layer, the volume threshold, and (def.tangent_roots) two tangency roots per layer */
+  /* equilibrium exchange only: with kinetic exchange the millisecond exchange mode makes
+   * the rates chatter about 0 in the first seconds (endless empty root returns) */
+  c->tangent = def->tangent_roots && c->eq;
+  c->nroots = 2 * c->N + 1 + (c->tangent ? 2 * c->N : 0);
   c->disc_t = c->disc_end = -INFINITY;
   c->last_event_layer = -1;
   int N = c->N > 0 ? c->N : 1;
@@ -283,9 +314,12 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->y = calloc((size_t)(c->n + N) + 1, sizeof(double)); /* unknowns, then frozen water per layer */
   c->lay = calloc((size_t)N, sizeof(col_layer));
   c->ytmp = calloc((size_t)c->n + 1, sizeof(double));
+  c->ydot = calloc((size_t)c->n + 1, sizeof(double));
+  c->tan_quiet = calloc((size_t)(2 * N), sizeof(double));
+  for (int k = 0; c->tan_quiet && k < 2 * N; k++) c->tan_quiet[k] = -INFINITY;
   c->phase = calloc((size_t)N, 1);
   c->rootsfound = calloc((size_t)c->nroots + 1, sizeof(int));
-  if (!c->zc || !c->dz || !c->h || !c->y || !c->lay || !c->ytmp || !c->phase || !c->rootsfound) {
+  if (!c->zc || !c->dz || !c->h || !c->y || !c->lay || !c->ytmp || !c->ydot || !c->tan_quiet || !c->phase || !c->rootsfound) {
     saren_fail(err, SAREN_ENOMEM, "climate: out of memory");
     saren_climate_destroy(c);
     return NULL;
@@ -342,6 +376,8 @@ void saren_climate_destroy(saren_climate *c) {
   free(c->y);
   free(c->lay);
   free(c->ytmp);
+  free(c->ydot);
+  free(c->tan_quiet);
   free(c->phase);
   free(c->rootsfound);
   free(c);
@@ -502,6 +538,7 @@ saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, doub
     if (flag != CV_ROOT_RETURN) return SAREN_OK;
     CV_CHECK(CVodeGetRootInfo(c->cv, c->rootsfound));
     c->acc.root_events++;
+    if (c->tangent) col_tangency_quiet(c, tret, c->rootsfound);
     int kind = SAREN_EVENT_NONE, layer = -1;
     int changed = saren_climate_apply_roots(c, c->y, c->rootsfound, &kind, &layer);
     if (changed) {
