@@ -433,6 +433,13 @@ static void thresholds(const saren_climate *c, double T, double *wet, double *dr
  * minus ERH, falling through 0 at efflorescence; NAN in other phases */
 static double humidity_root(const saren_climate *c, int j, int ph, const double *y) {
   if (ph != SAREN_PHASE_ABSENT && ph != SAREN_PHASE_LIQUID) return NAN;
+  if (ph == SAREN_PHASE_ABSENT) {
+    /* RH - DRH >= -1 (RH >= 0, DRH <= 1): more than 2 K below the freezing point the
+     * minimum is the temperature branch, and the saturation pressure over liquid (most
+     * of the cost of a root function) is not needed */
+    double dT = (y[c->nv * j + IT] - freeze_T(c)) / ROOT_T_SCALE;
+    if (dT < -2.0) return dT;
+  }
   col_layer s;
   col_layer_get(c, j, y, ph, &s);
   double T = s.T, rsl = rho_sat_liq(T);
@@ -469,16 +476,13 @@ void col_roots(saren_climate *c, double t, const double *y, double *g) {
   }
   if (c->nroots > 2 * N) g[2 * N] = c->th_on ? volume_interp(c, y, c->th_depth) - c->th_v : 1.0;
   if (c->nroots > 2 * N + 1)
-    for (int j = 0; j < 2 * N; j++) g[2 * N + 1 + j] = 1.0; /* tangency slots: col_tangency_roots */
+    for (int j = 0; j < N; j++) g[2 * N + 1 + j] = 1.0; /* tangency slots: col_tangency_roots */
 }
 
-/* which tangency slots of layer j are live: 1 the humidity root's, 2 the temperature root's */
+/* layer j's tangency slot is live: its humidity root is within TANGENCY_NEAR of 0 */
 static int tangency_live(const saren_climate *c, int j, const double *g) {
-  int ph = c->phase[j], live = 0;
-  if ((ph == SAREN_PHASE_ABSENT && g[2 * j] > -TANGENCY_NEAR) || (ph == SAREN_PHASE_LIQUID && g[2 * j] < TANGENCY_NEAR))
-    live |= 1;
-  if ((ph == SAREN_PHASE_LIQUID || ph == SAREN_PHASE_FROZEN) && fabs(g[2 * j + 1]) < TANGENCY_NEAR_T) live |= 2;
-  return live;
+  int ph = c->phase[j];
+  return (ph == SAREN_PHASE_ABSENT && g[2 * j] > -TANGENCY_NEAR) || (ph == SAREN_PHASE_LIQUID && g[2 * j] < TANGENCY_NEAR);
 }
 
 int col_tangency_near(const saren_climate *c, const double *g) {
@@ -488,7 +492,7 @@ int col_tangency_near(const saren_climate *c, const double *g) {
 }
 
 void col_tangency_quiet(saren_climate *c, double t, const int *found) {
-  for (int k = 0; k < 2 * c->N; k++)
+  for (int k = 0; k < c->N; k++)
     if (found[2 * c->N + 1 + k]) c->tan_quiet[k] = t + TANGENCY_QUIET;
 }
 
@@ -497,20 +501,12 @@ void col_tangency_roots(saren_climate *c, double t, const double *y, const doubl
   double *yt = c->ytmp;
   memcpy(yt, y, sizeof(double) * (size_t)c->n);
   for (int j = 0; j < N; j++) {
-    int ph = c->phase[j], live = tangency_live(c, j, g);
-    /* T - T_e: at a minimum of a LIQUID layer's (it may freeze), a maximum of a FROZEN one's */
-    if ((live & 2) && !(t < c->tan_quiet[N + j])) {
-      double dT = ydot[nv * j + IT];
-      double gx = ph == SAREN_PHASE_FROZEN ? dT : -dT;
-      g[3 * N + 1 + j] = gx != 0.0 ? gx : -DBL_MIN; /* exact 0 at the extremum: see below */
-    } else if (t < c->tan_quiet[N + j]) {
-      g[3 * N + 1 + j] = -1.0;
-    }
+    int ph = c->phase[j];
     if (t < c->tan_quiet[j]) { /* just past this slot's extremum: quiet (see col_tangency_quiet) */
       g[2 * N + 1 + j] = -1.0;
       continue;
     }
-    if (!(live & 1)) continue;
+    if (!tangency_live(c, j, g)) continue;
     double h = g[2 * j];
     /* dh/dt along the solution: a difference quotient of the layer's root over
      * TANGENCY_DT seconds of y' (the layer's root reads its own unknowns only) */
@@ -540,8 +536,7 @@ int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir,
     /* a tangency root (the layer's humidity root at an extremum, slot 2N + 1 + j) stops
      * the integrator where a double crossing inside one step would be missed: an ABSENT
      * layer with RH above DRH there wets by the state test below, a LIQUID one below ERH
-     * effloresces; at a tangency root of T - T_e (slot 3N + 1 + j) the state tests with
-     * dT == 0 freeze or melt the layer */
+     * effloresces */
     int tangent = dir && c->nroots > 2 * N + 1 && dir[2 * N + 1 + j] != 0;
     if (ph == SAREN_PHASE_RESIDUE) {
       if (dT > 0) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }

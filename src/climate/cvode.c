@@ -300,11 +300,11 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->nv = (c->eq ? 2 : 3) + (c->p.flat_column ? 1 : 0);
   c->iF = c->p.flat_column ? c->nv - 1 : 0;
   c->n = c->N * c->nv;
-  /* two per layer, the volume threshold, and (def.tangent_roots) two tangency roots per layer */
+  /* two per layer, the volume threshold, and (def.tangent_roots) a tangency root per layer */
   /* equilibrium exchange only: with kinetic exchange the millisecond exchange mode makes
    * the rates chatter about 0 in the first seconds (endless empty root returns) */
   c->tangent = def->tangent_roots && c->eq;
-  c->nroots = 2 * c->N + 1 + (c->tangent ? 2 * c->N : 0);
+  c->nroots = 2 * c->N + 1 + (c->tangent ? c->N : 0);
   c->disc_t = c->disc_end = -INFINITY;
   c->last_event_layer = -1;
   int N = c->N > 0 ? c->N : 1;
@@ -315,8 +315,8 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->lay = calloc((size_t)N, sizeof(col_layer));
   c->ytmp = calloc((size_t)c->n + 1, sizeof(double));
   c->ydot = calloc((size_t)c->n + 1, sizeof(double));
-  c->tan_quiet = calloc((size_t)(2 * N), sizeof(double));
-  for (int k = 0; c->tan_quiet && k < 2 * N; k++) c->tan_quiet[k] = -INFINITY;
+  c->tan_quiet = calloc((size_t)N, sizeof(double));
+  for (int k = 0; c->tan_quiet && k < N; k++) c->tan_quiet[k] = -INFINITY;
   c->phase = calloc((size_t)N, 1);
   c->rootsfound = calloc((size_t)c->nroots + 1, sizeof(int));
   if (!c->zc || !c->dz || !c->h || !c->y || !c->lay || !c->ytmp || !c->ydot || !c->tan_quiet || !c->phase || !c->rootsfound) {

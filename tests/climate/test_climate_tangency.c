@@ -8,8 +8,10 @@
  *    deliquesces in the peak, within its window, as in a reference at rtol
  *    1e-9 with 60 s steps (same count, times within 60 s; without tangency
  *    roots this build steps over it);
- *  - the same for a temperature that dips just below the eutectic (by 0.01 K)
- *    once per sol: a brine freezes in every dip (the T - T_e slots);
+ *  - a temperature that dips just below the eutectic (by 0.01 K, ~1260 s
+ *    below it) once per sol freezes a brine in every dip, as in the
+ *    reference: the T - T_e root needs no tangency slot (its steps are short
+ *    enough there);
  *  - without them the test prints how many were missed (not asserted: it
  *    depends on the step sizes CVODE happens to choose). */
 #include <math.h>
