@@ -35,7 +35,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
       {"run.rtol", SAREN_KEY_DOUBLE, &d->rtol, 1e-12, 1e-1, NULL, "", "CVODE relative tolerance (docs/climate-numerics.md)", 0},
       {"run.atol", SAREN_KEY_DOUBLE, &d->atol, 1e-14, 1e-1, NULL, "", "CVODE absolute tolerance, fraction of the scales 100 K (T) and phi rho_sat,ice(210 K) (water; docs/climate-numerics.md)", 0},
       {"run.solver", SAREN_KEY_ENUM, &d->solver, 0, 0, "band|dense", "", "linear solver of the Newton iteration", 0},
-      {"run.tangent_roots", SAREN_KEY_BOOL, &d->tangent_roots, 0, 1, NULL, "", "stop at extrema of RH - DRH (ERH) near 0: no brief crossing inside one step is missed", 0},
+      {"run.tangent_roots", SAREN_KEY_BOOL, &d->tangent_roots, 0, 1, NULL, "", "stop at extrema of RH - DRH (a_w - ERH) near 0, so no brief crossing inside one step is missed (equilibrium exchange)", 0},
       {"run.linalg", SAREN_KEY_ENUM, &d->linalg, 0, 0, "saren|sundials", "", "vector and band kernels: saren's (-O2) or the SUNDIALS library's (same arithmetic)", 0},
       {"run.layers", SAREN_KEY_INT, &d->layers, 3, 200, NULL, "", "number of layers (geometric grid)", 0},
       {"run.dz_top", SAREN_KEY_DOUBLE, &d->dz_top, 1e-5, 0.1, NULL, "m", "thickness of the top layer", 0},

@@ -725,6 +725,7 @@ void saren_climate_roots(saren_climate *c, double t, const double *y, double *g)
 void col_state_changed(saren_climate *c) {
   c->force_cached = 0;                 /* the forcing may have changed with the state (tests) */
   c->disc_t = c->disc_end = -INFINITY; /* the jumps ahead are searched again from t */
+  for (int k = 0; c->tan_quiet && k < c->N; k++) c->tan_quiet[k] = -INFINITY; /* t may have gone back */
   c->need_reinit = 1;
 }
 
