@@ -1,6 +1,8 @@
 /* Argument parsing, error lines, progress: shared by all subcommands. */
 #include "cli.h"
 
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -30,6 +32,11 @@ int cli_parse(int argc, char **argv, cli_args *a) {
     }
   }
   return 0;
+}
+
+double cli_median(double *v, int n) {
+  gsl_sort(v, 1, (size_t)n);
+  return gsl_stats_median_from_sorted_data(v, 1, (size_t)n);
 }
 
 int cli_error(const cli_args *a, const char *msg) {

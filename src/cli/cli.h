@@ -22,6 +22,9 @@ typedef struct cli_args {
 /* Returns 0 on success; prints one error line and returns 2 on bad usage. */
 int cli_parse(int argc, char **argv, cli_args *a);
 
+/* Median of v[0..n-1], n >= 1 (sorts v; GSL): the benches' reported number. */
+double cli_median(double *v, int n);
+
 /* Print "saren CMD: message" to stderr; returns the exit code to use (1). */
 int cli_error(const cli_args *a, const char *msg);
 

@@ -161,6 +161,14 @@ static double ls_diff(double a, double b) {
   return fabs(d);
 }
 
+/* distance in Ls from x to the nearest of the n events ev (1e9 if there are none) */
+static double nearest_event(const double *ev, int n, double x) {
+  double best = 1e9;
+  for (int m = 0; m < n; m++)
+    if (ls_diff(ev[m], x) < best) best = ls_diff(ev[m], x);
+  return best;
+}
+
 void climate_compare(const year_record *rec, const year_record *ref, double *ev1, double *ev5, double *els,
                      int *nmismatch) {
   double m1 = 0, m5 = 0, e1 = 0, e5 = 0;
@@ -184,22 +192,15 @@ void climate_compare(const year_record *rec, const year_record *ref, double *ev1
   int mism = 0;
   for (int k = 0; k < 2; k++) {
     for (int i = 0; i < nb[k]; i++) {
-      double best = 1e9;
-      for (int m = 0; m < na[k]; m++) {
-        double dd = ls_diff(A[k][m], B[k][i]);
-        if (dd < best) best = dd;
-      }
+      double best = nearest_event(A[k], na[k], B[k][i]);
       if (best <= EVENT_MATCH_LS) {
         if (best > worst) worst = best;
       } else {
         mism++;
       }
     }
-    for (int m = 0; m < na[k]; m++) { /* events of rec without a reference partner */
-      int found = 0;
-      for (int i = 0; i < nb[k] && !found; i++) found = ls_diff(A[k][m], B[k][i]) <= EVENT_MATCH_LS;
-      if (!found) mism++;
-    }
+    for (int m = 0; m < na[k]; m++) /* events of rec without a reference partner */
+      if (nearest_event(B[k], nb[k], A[k][m]) > EVENT_MATCH_LS) mism++;
   }
   *els = worst;
   *nmismatch = mism;

@@ -308,11 +308,6 @@ done:
 
 /* ---------------- saren bench climate ---------------- */
 
-static int cmp_double(const void *x, const void *y) {
-  double a = *(const double *)x, b = *(const double *)y;
-  return a < b ? -1 : a > b;
-}
-
 /* One spin-up year (not timed) from the default initial state; returns the state. */
 int climate_spun_state(const saren_site *site, const saren_climate_def *def, double **y, signed char **ph, int *n,
                        saren_error *err) {
@@ -401,21 +396,13 @@ int bench_climate(const cli_args *args) {
     fflush(stdout);
   }
   year_record_free(&brec);
-  qsort(walls, (size_t)o.bench_runs, sizeof(double), cmp_double);
-  qsort(cpus, (size_t)o.bench_runs, sizeof(double), cmp_double);
-  double med = walls[o.bench_runs / 2], medc = cpus[o.bench_runs / 2];
-  if (o.bench_runs % 2 == 0) {
-    med = 0.5 * (walls[o.bench_runs / 2 - 1] + walls[o.bench_runs / 2]);
-    medc = 0.5 * (cpus[o.bench_runs / 2 - 1] + cpus[o.bench_runs / 2]);
-  }
+  double med = cli_median(walls, o.bench_runs), medc = cli_median(cpus, o.bench_runs);
   printf("site %s, %s forcing, %d layers, %s solver, rtol %g, atol %g: median of %d = %.3f s wall, %.3f s cpu "
          "(wall > cpu means the core was shared)\n", o.site.name,
          o.def.forcing ? "sol-mean" : "diurnal", o.def.layers, o.def.solver ? "dense" : "band", o.def.rtol, o.def.atol,
          o.bench_runs, med, medc);
   if (base) {
-    qsort(bwalls, (size_t)o.bench_runs, sizeof(double), cmp_double);
-    double bmed = o.bench_runs % 2 ? bwalls[o.bench_runs / 2]
-                                   : 0.5 * (bwalls[o.bench_runs / 2 - 1] + bwalls[o.bench_runs / 2]);
+    double bmed = cli_median(bwalls, o.bench_runs);
     printf("baseline run.linalg=sundials (the library's kernels): median %.3f s wall; speed-up %.2fx; %s steps, "
            "largest difference in the final state and the V samples %.3g (%s)\n",
            bmed, bmed / med, bsteps == rec.stats.steps ? "same" : "different", maxdiff,

@@ -239,11 +239,6 @@ int cmd_repose(const cli_args *a) {
   return rc;
 }
 
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
 /* Particle-steps per second of the repose scene on one core: the whole test
  * (fall, wall removal, flow to rest) of the 800-grain pile, bench.repeats
  * times; the median is reported. Particle-steps count integrated (awake)
@@ -284,12 +279,7 @@ int bench_repose(const cli_args *args) {
     fflush(stdout);
     saren_repose_result_free(&res);
   }
-  qsort(rate, (size_t)repeats, sizeof *rate, cmp_double);
-  qsort(eff, (size_t)repeats, sizeof *eff, cmp_double);
-  qsort(cpu, (size_t)repeats, sizeof *cpu, cmp_double);
-  double medc = repeats % 2 ? cpu[repeats / 2] : 0.5 * (cpu[repeats / 2 - 1] + cpu[repeats / 2]);
-  double med = repeats % 2 ? rate[repeats / 2] : 0.5 * (rate[repeats / 2 - 1] + rate[repeats / 2]);
-  double mede = repeats % 2 ? eff[repeats / 2] : 0.5 * (eff[repeats / 2 - 1] + eff[repeats / 2]);
+  double medc = cli_median(cpu, repeats), med = cli_median(rate, repeats), mede = cli_median(eff, repeats);
   printf("effective_particle_steps_per_s=%.6g\n", mede);
   printf("cpu_particle_steps_per_s=%.6g\n", medc);
   printf("particle_steps_per_s=%.6g\n", med);

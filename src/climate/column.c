@@ -433,19 +433,17 @@ static void thresholds(const saren_climate *c, double T, double *wet, double *dr
  * minus ERH, falling through 0 at efflorescence; NAN in other phases */
 static double humidity_root(const saren_climate *c, int j, int ph, const double *y) {
   if (ph != SAREN_PHASE_ABSENT && ph != SAREN_PHASE_LIQUID) return NAN;
-  if (ph == SAREN_PHASE_ABSENT) {
-    /* RH - DRH >= -1 (RH >= 0, DRH <= 1): more than 2 K below the freezing point the
-     * minimum is the temperature branch, and the saturation pressure over liquid (most
-     * of the cost of a root function) is not needed */
-    double dT = (y[c->nv * j + IT] - freeze_T(c)) / ROOT_T_SCALE;
-    if (dT < -2.0) return dT;
-  }
+  /* ABSENT: RH - DRH >= -1 (RH >= 0, DRH <= 1), so more than 2 K below the freezing point
+   * the minimum is the temperature branch, and the saturation pressure over liquid (most
+   * of the cost of a root function) is not needed */
+  double dT = (y[c->nv * j + IT] - freeze_T(c)) / ROOT_T_SCALE;
+  if (ph == SAREN_PHASE_ABSENT && dT < -2.0) return dT;
   col_layer s;
   col_layer_get(c, j, y, ph, &s);
   double T = s.T, rsl = rho_sat_liq(T);
   double wet, dry;
   thresholds(c, T, &wet, &dry);
-  if (ph == SAREN_PHASE_ABSENT) return fmin(s.rho / rsl - wet, (T - freeze_T(c)) / ROOT_T_SCALE);
+  if (ph == SAREN_PHASE_ABSENT) return fmin(s.rho / rsl - wet, dT);
   double req = c->eq ? s.rho : rho_eq_of(c, ph, T, s.w, rsl);
   return req / rsl - dry;
 }
@@ -475,7 +473,7 @@ void col_roots(saren_climate *c, double t, const double *y, double *g) {
     } else g[2 * j] = 1.0;
   }
   if (c->nroots > 2 * N) g[2 * N] = c->th_on ? volume_interp(c, y, c->th_depth) - c->th_v : 1.0;
-  if (c->nroots > 2 * N + 1)
+  if (c->tangent)
     for (int j = 0; j < N; j++) g[2 * N + 1 + j] = 1.0; /* tangency slots: col_tangency_roots */
 }
 
@@ -498,8 +496,7 @@ void col_tangency_quiet(saren_climate *c, double t, const int *found) {
 
 void col_tangency_roots(saren_climate *c, double t, const double *y, const double *ydot, double *g) {
   const int N = c->N, nv = c->nv;
-  double *yt = c->ytmp;
-  memcpy(yt, y, sizeof(double) * (size_t)c->n);
+  double *yt = c->ytmp; /* only layer j's entries are written and read (humidity_root) */
   for (int j = 0; j < N; j++) {
     int ph = c->phase[j];
     if (t < c->tan_quiet[j]) { /* just past this slot's extremum: quiet (see col_tangency_quiet) */
@@ -512,7 +509,6 @@ void col_tangency_roots(saren_climate *c, double t, const double *y, const doubl
      * TANGENCY_DT seconds of y' (the layer's root reads its own unknowns only) */
     for (int a = 0; a < nv; a++) yt[nv * j + a] = y[nv * j + a] + TANGENCY_DT * ydot[nv * j + a];
     double rate = (humidity_root(c, j, ph, yt) - h) / TANGENCY_DT;
-    for (int a = 0; a < nv; a++) yt[nv * j + a] = y[nv * j + a];
     /* falls through 0 at a maximum of an ABSENT layer's root, at a minimum of a LIQUID one's;
      * at the extremum itself the quotient can be exactly 0 over a few ulps of t, which
      * CVODE refuses as a root "at and very near" the last one: count it as past the extremum */
@@ -537,7 +533,7 @@ int saren_climate_apply_roots(saren_climate *c, const double *y, const int *dir,
      * the integrator where a double crossing inside one step would be missed: an ABSENT
      * layer with RH above DRH there wets by the state test below, a LIQUID one below ERH
      * effloresces */
-    int tangent = dir && c->nroots > 2 * N + 1 && dir[2 * N + 1 + j] != 0;
+    int tangent = dir && c->tangent && dir[2 * N + 1 + j] != 0;
     if (ph == SAREN_PHASE_RESIDUE) {
       if (dT > 0) { ph = SAREN_PHASE_LIQUID; ev = SAREN_EVENT_WETTING; }
       else if (dH < 0) ph = SAREN_PHASE_ABSENT; /* its water is gone: no bridge event */
