@@ -24,13 +24,15 @@
  * (solved by Newton in every RHS call, so that the Jacobian stays banded);
  * ρ(0) = min(ρ_atm, ρ_sat,ice(T_s)) at distance dz_0/2 (min rounded: (ρ_atm⁻³² + ρ_sat⁻³²)^(−1/32)). Bottom: zero vapour flux, heat flux G.
  *
- * Roots (2 per layer, + 1 for the volume threshold):
+ * Roots (2 per layer, + 1 for the volume threshold, + 1 per layer with tangency roots):
  *   g_2j   humidity: ABSENT: min(RH_l − DRH(T), (T − T_e)/1 K) (salt) | RH_l − RH_cap (capillary; the same
  *          min with the freezing point), RH_l = ρ/ρ_sat,liq(T) of the pore;
  *          LIQUID: ρ_eq/ρ_sat,liq − ERH (salt: the brine's a_w) | − RH_cap (capillary: the Kelvin factor),
  *          efflorescence when it falls through the threshold; FROZEN: 1
  *   g_2j+1 temperature: T − T_e (T_e the eutectic, or the capillary freezing point); ABSENT: 1
  *   g_2N   V(z_th) − V_th
+ *   g_2N+1+j  tangency (equilibrium exchange, def.tangent_roots): the rate of g_2j near 0,
+ *          falling through 0 at its extremum (col_tangency_roots)
  * The forcing's discontinuities (zeros of sun_g(t): sunrise, sunset) are not roots: they
  * depend on t alone and are CVODE stop times (cvode.c, next_discontinuity). */
 #include <float.h>
@@ -449,7 +451,8 @@ static double humidity_root(const saren_climate *c, int j, int ph, const double 
 }
 
 void col_roots(saren_climate *c, double t, const double *y, double *g) {
-  (void)t; /* the roots read the state only (the forcing's jumps are stop times, cvode.c) */
+  /* the roots read the state (the forcing's jumps are stop times, cvode.c); t only
+   * for the quiet times of the tangency slots */
   const int N = c->N;
   const double Te = freeze_T(c);
   for (int j = 0; j < N; j++) {
@@ -473,8 +476,11 @@ void col_roots(saren_climate *c, double t, const double *y, double *g) {
     } else g[2 * j] = 1.0;
   }
   if (c->nroots > 2 * N) g[2 * N] = c->th_on ? volume_interp(c, y, c->th_depth) - c->th_v : 1.0;
+  /* tangency slots: -1 while quiet after their root (col_tangency_quiet), else 1 unless
+   * col_tangency_roots gives the rate; set here so that they do not depend on whether
+   * another layer made that call */
   if (c->tangent)
-    for (int j = 0; j < N; j++) g[2 * N + 1 + j] = 1.0; /* tangency slots: col_tangency_roots */
+    for (int j = 0; j < N; j++) g[2 * N + 1 + j] = t < c->tan_quiet[j] ? -1.0 : 1.0;
 }
 
 /* layer j's tangency slot is live: its humidity root is within TANGENCY_NEAR of 0 */
@@ -499,11 +505,7 @@ void col_tangency_roots(saren_climate *c, double t, const double *y, const doubl
   double *yt = c->ytmp; /* only layer j's entries are written and read (humidity_root) */
   for (int j = 0; j < N; j++) {
     int ph = c->phase[j];
-    if (t < c->tan_quiet[j]) { /* just past this slot's extremum: quiet (see col_tangency_quiet) */
-      g[2 * N + 1 + j] = -1.0;
-      continue;
-    }
-    if (!tangency_live(c, j, g)) continue;
+    if (t < c->tan_quiet[j] || !tangency_live(c, j, g)) continue; /* col_roots set the slot */
     double h = g[2 * j];
     /* dh/dt along the solution: a difference quotient of the layer's root over
      * TANGENCY_DT seconds of y' (the layer's root reads its own unknowns only) */
