@@ -73,6 +73,7 @@ void year_record_free(year_record *r) {
   free(r->ev1);
   free(r->ev5);
   free(r->y_end);
+  free(r->tol_end);
   memset(r, 0, sizeof *r);
 }
 
@@ -148,6 +149,8 @@ int climate_run_span(const saren_site *site, const saren_climate_def *def, doubl
   rec->n_state = saren_climate_state_length(c);
   rec->y_end = malloc(sizeof(double) * (size_t)rec->n_state);
   if (rec->y_end) memcpy(rec->y_end, saren_climate_state(c), sizeof(double) * (size_t)rec->n_state);
+  rec->tol_end = malloc(sizeof(double) * (size_t)rec->n_state);
+  if (rec->tol_end) saren_climate_tolerance(c, rec->tol_end);
   saren_climate_destroy(c);
   return rc;
 }

@@ -41,6 +41,7 @@ typedef struct year_record {
   int ne1, ne5, cap1, cap5;
   double *ev1, *ev5; /* Ls of drying events */
   double *y_end;     /* state at the end of the run (n_state unknowns) */
+  double *tol_end;   /* its integration tolerances (saren_climate_tolerance) */
   int n_state;
   double wall_s, cpu_s;
   double t_reached;  /* end of the run (GSL runs may stop at the wall-time cap) */

@@ -23,6 +23,11 @@ static const char *DESCRIPTION =
     "which the bridges there are liquid, frozen or absent.";
 
 #define NSLOT 4
+/* bench climate: the year on the library's kernels agrees with ours when every final unknown
+ * is within this many units of its integration tolerance (rtol |y| + atol) and the steps
+ * within 1 % (our band solve rounds differently, src/climate/linalg.c; the V samples are
+ * reported, not judged: a rounding difference may move a marginal phase switch) */
+#define BASELINE_AGREE_TOL 10.0
 static const double SLOT_Z[NSLOT] = {0.0, 0.01, 0.05, 0.20};
 static const char *SLOT_NAME[NSLOT] = {"surface", "1 cm", "5 cm", "20 cm"};
 
@@ -369,7 +374,7 @@ int bench_climate(const cli_args *args) {
   int base = o.bench_baseline && o.def.linalg != SAREN_LINALG_SUNDIALS && o.def.solver == SAREN_SOLVER_BAND;
   year_record brec;
   memset(&brec, 0, sizeof brec);
-  double *bwalls = calloc((size_t)o.bench_runs, sizeof(double)), maxdiff = 0.0;
+  double *bwalls = calloc((size_t)o.bench_runs, sizeof(double)), maxdiff = 0.0, vmax = 0.0, vdiff = 0.0;
   long bsteps = -1;
   for (int k = 0; k < o.bench_runs; k++) {
     year_record_free(&rec);
@@ -386,10 +391,10 @@ int bench_climate(const cli_args *args) {
     bwalls[k] = brec.wall_s;
     bsteps = brec.stats.steps;
     for (int i = 0; i < rec.n_state && i < brec.n_state; i++)
-      if (fabs(rec.y_end[i] - brec.y_end[i]) > maxdiff) maxdiff = fabs(rec.y_end[i] - brec.y_end[i]);
+      if (rec.tol_end && rec.tol_end[i] > 0) maxdiff = fmax(maxdiff, fabs(rec.y_end[i] - brec.y_end[i]) / rec.tol_end[i]);
     for (int i = 0; i < rec.n && i < brec.n; i++) {
-      if (fabs(rec.v1[i] - brec.v1[i]) > maxdiff) maxdiff = fabs(rec.v1[i] - brec.v1[i]);
-      if (fabs(rec.v5[i] - brec.v5[i]) > maxdiff) maxdiff = fabs(rec.v5[i] - brec.v5[i]);
+      vmax = fmax(vmax, fmax(brec.v1[i], brec.v5[i]));
+      vdiff = fmax(vdiff, fmax(fabs(rec.v1[i] - brec.v1[i]), fabs(rec.v5[i] - brec.v5[i])));
     }
     printf("baseline %d (run.linalg=sundials): %.3f s wall, %.3f s cpu, %ld steps\n", k + 1, brec.wall_s, brec.cpu_s,
            brec.stats.steps);
@@ -403,10 +408,13 @@ int bench_climate(const cli_args *args) {
          o.bench_runs, med, medc);
   if (base) {
     double bmed = cli_median(bwalls, o.bench_runs);
-    printf("baseline run.linalg=sundials (the library's kernels): median %.3f s wall; speed-up %.2fx; %s steps, "
-           "largest difference in the final state and the V samples %.3g (%s)\n",
-           bmed, bmed / med, bsteps == rec.stats.steps ? "same" : "different", maxdiff,
-           maxdiff == 0.0 && bsteps == rec.stats.steps ? "identical" : "NOT identical");
+    /* the kernels differ from the library's only in the band solve's rounding */
+    int agree = maxdiff <= BASELINE_AGREE_TOL && labs(bsteps - rec.stats.steps) <= rec.stats.steps / 100;
+    printf("baseline run.linalg=sundials (the library's kernels): median %.3f s wall; speed-up %.2fx; %ld steps against "
+           "%ld; final states differ by up to %.3g of the integration tolerance, V samples by %.3g m^3 "
+           "(%.3g of the largest) (%s)\n",
+           bmed, bmed / med, bsteps, rec.stats.steps, maxdiff, vdiff, vmax > 0 ? vdiff / vmax : 0.0,
+           maxdiff == 0.0 && vdiff == 0.0 && bsteps == rec.stats.steps ? "identical" : agree ? "agree" : "DISAGREE");
   }
   free(bwalls);
   if (o.bench_check) {

@@ -103,6 +103,10 @@ int saren_climate_nv(const saren_climate *c);
 int saren_climate_state_length(const saren_climate *c);
 int saren_climate_equilibrium(const saren_climate *c);
 const double *saren_climate_state(const saren_climate *c);
+/* The integration's tolerance of each of the state_length entries at the current state,
+ * rtol |y_i| + atol_i (the frozen water: its layer's water tolerance): differences in these
+ * units compare two runs the way CVODE's error test does. */
+void saren_climate_tolerance(const saren_climate *c, double *tol);
 saren_status saren_climate_set_state(saren_climate *c, const double *y, const signed char *phase, saren_error *err);
 /* Pore vapour density [kg m^-3] and bridge water [kg m^-3 of bulk] of layer j now. */
 void saren_climate_layer_water(const saren_climate *c, int j, double *rho, double *w);

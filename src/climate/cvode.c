@@ -588,6 +588,13 @@ saren_status saren_climate_set_state(saren_climate *c, const double *y, const si
   return SAREN_OK;
 }
 
+void saren_climate_tolerance(const saren_climate *c, double *tol) {
+  const double *a = N_VGetArrayPointer(c->atolv);
+  for (int i = 0; i < c->n; i++) tol[i] = c->def.rtol * fabs(c->y[i]) + a[i];
+  int iw = c->eq ? IM : IW; /* the frozen water block, on its layer's water scale */
+  for (int j = 0; j < c->N; j++) tol[c->n + j] = c->def.rtol * fabs(c->y[c->n + j]) + a[c->nv * j + iw];
+}
+
 saren_climate_stats saren_climate_get_stats(const saren_climate *c) {
   saren_climate tmp = *c; /* accumulate into a copy: counters of the running CVODE segment */
   tmp.acc = c->acc;

@@ -17,11 +17,18 @@
  * - clim_band_lu: a direct SUNLinearSolver for a SUNBandMatrix (LU with
  *   partial pivoting in the matrix's own storage, fill-in in its s_mu − mu
  *   extra rows).
- * Each computes the same floating-point operations in the same order as the
- * library routine it replaces (the serial vector's special cases of a·x + b·y
- * included), so the integration is unchanged to the last bit: same steps,
- * same answers (tests/climate/test_climate_linalg.c checks both).
- * `run.linalg = sundials` switches back to the library's kernels. */
+ * The vector and matrix operations and the factorisation compute the same
+ * floating-point operations in the same order as the library routines they
+ * replace (the serial vector's special cases of a·x + b·y included): bit for
+ * bit the same. The band solve does not: it multiplies by the reciprocals of
+ * U's diagonal, stored at setup with U's rows scaled by them, where the
+ * library divides, and carries each solved value in a register. That halves
+ * its latency (a solve of 96 unknowns, bandwidths 4/4: 1.5 µs -> 0.68 µs)
+ * and changes results in the last bits, so a site year takes a few steps
+ * more or less than on the library's kernels and ends within about one unit
+ * of the integration tolerance of it (tests/climate/test_climate_linalg.c,
+ * `saren bench climate`'s baseline). `run.linalg = sundials` switches back to
+ * the library's kernels. */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -326,6 +333,11 @@ typedef struct {
   sunindextype n;
   sunindextype *piv; /* row interchanged with row k at step k */
   sunindextype uw;   /* upper bandwidth of the factor U */
+  sunindextype w;    /* row stride of urow: s_mu (the largest uw) */
+  double *rdiag;     /* 1 / u(k, k) */
+  double *urow;      /* urow[k w + m − 1] = u(k, k + m) / u(k, k), m = 1 … uw: U's rows, scaled */
+  double *lrow;      /* lrow[i ml + m − 1] = the multiplier of row i in column i − m (rows without interchanges) */
+  int swapped;       /* rows were interchanged: the forward solve follows the columns */
   sunindextype last_flag;
 } band_lu;
 
@@ -353,11 +365,12 @@ static int lu_init(SUNLinearSolver S) {
  * rows were interchanged (the fill rows are then exactly 0, and the solve
  * skips them), s_mu otherwise. Returns 0, or k + 1 for a zero pivot in
  * column k. */
-static sunindextype band_factor(SUNMatrix A, sunindextype *piv, sunindextype *uw) {
+static sunindextype band_factor(SUNMatrix A, sunindextype *piv, sunindextype *uw, int *swapped_out) {
   sunindextype n = BC(A)->N, mu = BC(A)->mu, ml = BC(A)->ml, smu = BC(A)->s_mu, top = smu - mu;
   double **cols = BC(A)->cols;
   for (sunindextype j = 0; j < n && top > 0; j++) memset(cols[j], 0, (size_t)top * sizeof(double));
   int swapped = 0;
+  *swapped_out = 0;
   for (sunindextype k = 0; k < n - 1; k++) {
     double *ck = cols[k] + smu; /* ck[i - k] = a(i, k) */
     sunindextype last = k + ml < n - 1 ? k + ml : n - 1;
@@ -394,30 +407,71 @@ static sunindextype band_factor(SUNMatrix A, sunindextype *piv, sunindextype *uw
   }
   piv[n - 1] = n - 1;
   *uw = swapped ? smu : mu;
+  *swapped_out = swapped;
   return cols[n - 1][smu] == 0.0 ? n : 0;
 }
 
-/* b = A^-1 b with the factors of band_factor (U of upper bandwidth uw) */
-static void band_solve(SUNMatrix A, const sunindextype *piv, sunindextype uw, double *b) {
-  sunindextype n = BC(A)->N, ml = BC(A)->ml, smu = BC(A)->s_mu;
+/* U's rows scaled by their diagonal, in row order: the back substitution
+ * x_k = b_k / u_kk − Σ_m (u_k,k+m / u_kk) x_k+m then needs no division, and
+ * its chain from x_k+1 to x_k is one multiply and one subtraction (the
+ * library divides in that chain: ~3x the latency; lu_solve was a fifth of a
+ * site year's CPU time). Rounding differs from the library's solve in the
+ * last bits (test_climate_linalg checks the solution to 1e-12). */
+static void band_scale_rows(SUNMatrix A, band_lu *f) {
+  sunindextype n = BC(A)->N, smu = BC(A)->s_mu, ml = BC(A)->ml, uw = f->uw, w = f->w;
   double **cols = BC(A)->cols;
-  for (sunindextype k = 0; k < n - 1; k++) { /* L y = P b */
-    sunindextype l = piv[k];
-    double bk = b[l];
-    if (l != k) {
-      b[l] = b[k];
-      b[k] = bk;
+  for (sunindextype k = 0; k < n; k++) {
+    double r = 1.0 / cols[k][smu];
+    f->rdiag[k] = r;
+    sunindextype top = k + uw < n - 1 ? uw : n - 1 - k;
+    double *u = f->urow + k * w;
+    for (sunindextype m = 1; m <= top; m++) u[m - 1] = cols[k + m][smu - m] * r; /* u(k, k + m) */
+    if (!f->swapped) {
+      sunindextype left = k < ml ? k : ml;
+      double *l = f->lrow + k * ml;
+      for (sunindextype m = 1; m <= left; m++) l[m - 1] = cols[k - m][smu + m]; /* column k − m, row k */
     }
-    const double *ck = cols[k] + smu;
-    sunindextype last = k + ml < n - 1 ? k + ml : n - 1;
-    for (sunindextype i = k + 1; i <= last; i++) b[i] += bk * ck[i - k];
   }
-  for (sunindextype k = n - 1; k >= 0; k--) { /* U x = y */
-    const double *ck = cols[k] + smu;
-    sunindextype first = k - uw > 0 ? k - uw : 0;
-    b[k] /= ck[0];
-    double xk = -b[k];
-    for (sunindextype i = first; i < k; i++) b[i] += xk * ck[i - k];
+}
+
+/* b = A^-1 b with the factors of band_factor and band_scale_rows. Each sweep
+ * carries the value just computed in a register (prev): the chain from one
+ * row to the next is one multiply and one add, with no store and reload. */
+static void band_solve(SUNMatrix A, const band_lu *f, double *b) {
+  sunindextype n = BC(A)->N, ml = BC(A)->ml, smu = BC(A)->s_mu, uw = f->uw, w = f->w;
+  if (f->swapped) { /* L y = P b, the interchanges in order */
+    double **cols = BC(A)->cols;
+    const sunindextype *piv = f->piv;
+    for (sunindextype k = 0; k < n - 1; k++) {
+      sunindextype l = piv[k];
+      double bk = b[l];
+      if (l != k) {
+        b[l] = b[k];
+        b[k] = bk;
+      }
+      const double *ck = cols[k] + smu;
+      sunindextype last = k + ml < n - 1 ? k + ml : n - 1;
+      for (sunindextype i = k + 1; i <= last; i++) b[i] += bk * ck[i - k];
+    }
+  } else if (ml > 0) { /* L y = b by rows: the same sums in the same order as by columns */
+    double prev = b[0];
+    for (sunindextype i = 1; i < n; i++) {
+      const double *l = f->lrow + i * ml;
+      sunindextype left = i < ml ? i : ml;
+      double s = b[i];
+      for (sunindextype m = left; m >= 2; m--) s += b[i - m] * l[m - 1];
+      s += prev * l[0];
+      b[i] = prev = s;
+    }
+  }
+  double prev = 0.0;
+  for (sunindextype k = n - 1; k >= 0; k--) { /* U x = y, row k scaled by 1/u_kk */
+    const double *u = f->urow + k * w;
+    sunindextype top = k + uw < n - 1 ? uw : n - 1 - k;
+    double s = b[k] * f->rdiag[k];
+    for (sunindextype m = top; m >= 2; m--) s -= u[m - 1] * b[k + m];
+    if (top >= 1) s -= u[0] * prev;
+    b[k] = prev = s;
   }
 }
 
@@ -426,8 +480,10 @@ static int lu_setup(SUNLinearSolver S, SUNMatrix A) {
     LU(S)->last_flag = SUNLS_ILL_INPUT;
     return SUNLS_ILL_INPUT;
   }
-  LU(S)->last_flag = band_factor(A, LU(S)->piv, &LU(S)->uw);
-  return LU(S)->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+  LU(S)->last_flag = band_factor(A, LU(S)->piv, &LU(S)->uw, &LU(S)->swapped);
+  if (LU(S)->last_flag > 0) return SUNLS_LUFACT_FAIL;
+  band_scale_rows(A, LU(S));
+  return SUNLS_SUCCESS;
 }
 
 static int lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, double tol) {
@@ -438,7 +494,7 @@ static int lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, doub
     return SUNLS_MEM_NULL;
   }
   if (x != b) memcpy(xd, N_VGetArrayPointer(b), (size_t)LU(S)->n * sizeof(double));
-  band_solve(A, LU(S)->piv, LU(S)->uw, xd);
+  band_solve(A, LU(S), xd);
   LU(S)->last_flag = SUNLS_SUCCESS;
   return SUNLS_SUCCESS;
 }
@@ -446,8 +502,8 @@ static int lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, doub
 static sunindextype lu_lastflag(SUNLinearSolver S) { return LU(S)->last_flag; }
 
 static int lu_space(SUNLinearSolver S, long *lrw, long *liw) {
-  *lrw = 0;
-  *liw = 2 + (long)LU(S)->n;
+  *lrw = (long)LU(S)->n * (1 + (long)LU(S)->w);
+  *liw = 3 + (long)LU(S)->n;
   return SUNLS_SUCCESS;
 }
 
@@ -455,6 +511,9 @@ static int lu_free(SUNLinearSolver S) {
   if (!S) return SUNLS_SUCCESS;
   if (S->content) {
     free(LU(S)->piv);
+    free(LU(S)->rdiag);
+    free(LU(S)->urow);
+    free(LU(S)->lrow);
     free(S->content);
     S->content = NULL;
   }
@@ -471,13 +530,26 @@ SUNLinearSolver clim_band_lu(SUNMatrix A, SUNContext ctx) {
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
   if (!S) return NULL;
   band_lu *c = calloc(1, sizeof *c);
-  if (c) c->piv = malloc((size_t)n * sizeof *c->piv);
-  if (!c || !c->piv) {
+  sunindextype w = BC(A)->s_mu > 0 ? BC(A)->s_mu : 1;
+  if (c) {
+    c->piv = malloc((size_t)n * sizeof *c->piv);
+    c->rdiag = malloc((size_t)n * sizeof *c->rdiag);
+    c->urow = malloc((size_t)n * (size_t)w * sizeof *c->urow);
+    c->lrow = malloc((size_t)n * (size_t)(BC(A)->ml > 0 ? BC(A)->ml : 1) * sizeof *c->lrow);
+  }
+  if (!c || !c->piv || !c->rdiag || !c->urow || !c->lrow) {
+    if (c) {
+      free(c->piv);
+      free(c->rdiag);
+      free(c->urow);
+      free(c->lrow);
+    }
     free(c);
     SUNLinSolFreeEmpty(S);
     return NULL;
   }
   c->n = n;
+  c->w = w;
   S->content = c;
   S->ops->gettype = lu_type;
   S->ops->getid = lu_id;

@@ -2,7 +2,7 @@
 # saren climate from the command line: a short run writes a CF-valid file;
 # a bad site file or a bad override exits non-zero with one line and leaves no file;
 # a run interrupted while it writes (SIGTERM, SIGHUP; SIGINT alike) leaves no file either;
-# saren bench climate ends with site_year_wall_s= and finds its baseline bit-identical.
+# saren bench climate ends with site_year_wall_s= and finds its baseline in agreement.
 # usage: test_climate_cli.sh SAREN CF_CHECK
 set -u
 saren=$1; cf=$2
@@ -51,7 +51,7 @@ done
 "$saren" bench climate bench.runs=1 bench.check=0 > $tmp/bench 2>&1; rc=$?
 check "bench climate exits 0 (rc $rc)" '[ $rc -eq 0 ]'
 check "its last line is site_year_wall_s=<seconds>: $(tail -1 $tmp/bench)" 'tail -1 $tmp/bench | grep -Eq "^site_year_wall_s=[0-9]+\.[0-9]+$"'
-check "the baseline year (run.linalg=sundials) is bit-identical: $(grep '^baseline run' $tmp/bench | cut -c1-60)..." 'grep "^baseline run" $tmp/bench | grep -q "same steps.*(identical)"'
+check "the baseline year (run.linalg=sundials) agrees: $(grep '^baseline run' $tmp/bench | cut -c1-60)..." 'grep "^baseline run" $tmp/bench | grep -Eq "\((identical|agree)\)"'
 "$saren" bench climate bench.runs=0 > /dev/null 2> $tmp/err5; rc=$?
 check "bench.runs=0 refused with one line (rc $rc): $(cat $tmp/err5)" '[ $rc -ne 0 ] && [ $(wc -l < $tmp/err5) -eq 1 ] && grep -q "bench.runs" $tmp/err5'
 exit $fail

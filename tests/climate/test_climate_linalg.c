@@ -1,18 +1,22 @@
 /* src/climate/linalg.c replaces the SUNDIALS library's vector, band-matrix and
  * band-LU kernels by this project's (the library's Debian build is
- * unoptimised) and claims the same arithmetic. Checked here bit for bit:
+ * unoptimised) and claims the same arithmetic, except in the band solve,
+ * which multiplies by stored reciprocals where the library divides. Checked here:
  *  - every overridden serial-vector operation against the library's, on random
  *    data, for the special cases of the library's N_VLinearSum (a, b = ±1,
  *    a = b, a = −b), every aliasing of z with x or y, masks, zeros and
  *    constraints, and the fused operations against the library's fallback;
  *  - band copy, zero and shift by the identity against the library's;
- *  - the band LU (setup + solve) against SUNLinSol_Band on random band matrices
- *    with and without row interchanges, a zero pivot refused by both, and the
+ *  - the band LU against SUNLinSol_Band on random band matrices with and
+ *    without row interchanges: the factors bit for bit, the solutions to
+ *    1e-12 of their largest entry; a zero pivot refused by both; the
  *    solution's residual |A x − b| (independent of the library);
  *  - whole integrations: 3 sols at Palikir with a deliquescing salt (phase
- *    switches), equilibrium and kinetic exchange (the w ≥ 0 constraint):
- *    run.linalg = saren and = sundials take the same steps, RHS calls and
- *    switches and end in the same state to the last bit. */
+ *    switches), run.linalg = saren against = sundials. Equilibrium exchange
+ *    (the default): the same phases, T within 1e-5 K, RH within 1e-6 and V
+ *    within 1e-6 of its largest value, steps within 1 %. Kinetic exchange:
+ *    both complete and switch; its switches are not robust to rounding (the
+ *    last-bit differences of the solve move a few of them, docs/climate-numerics.md). */
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <stdlib.h>
@@ -182,7 +186,9 @@ static int band_equal(SUNMatrix A, SUNMatrix B) {
 }
 
 /* Factor and solve with the library and with clim_band_lu; returns 1 if the
- * factors and solutions agree bit for bit; *resid = max |A x − b| / max |b|. */
+ * factors agree bit for bit and the solutions to LU_SOLVE_REL of max |x|;
+ * *resid = max |A x − b| / max |b|. */
+#define LU_SOLVE_REL 1e-12
 static int lu_case(int n, int mu, int ml, double diag, int *lib_flag, int *own_flag, double *resid, int *pivoted) {
   SUNMatrix A0 = SUNBandMatrix(n, mu, ml, ctx), Al = SUNBandMatrix(n, mu, ml, ctx), Ao = SUNBandMatrix(n, mu, ml, ctx);
   N_Vector b = N_VNew_Serial(n, ctx), xl = N_VNew_Serial(n, ctx), xo = N_VNew_Serial(n, ctx);
@@ -205,7 +211,13 @@ static int lu_case(int n, int mu, int ml, double diag, int *lib_flag, int *own_f
   if (*lib_flag == 0 && *own_flag == 0) {
     SUNLinSolSolve(Ll, Al, xl, b, 0.0);
     SUNLinSolSolve(Lo, Ao, xo, b, 0.0);
-    ok = ok && memcmp(N_VGetArrayPointer(xl), N_VGetArrayPointer(xo), (size_t)n * sizeof(double)) == 0;
+    const double *a = N_VGetArrayPointer(xl), *o = N_VGetArrayPointer(xo);
+    double dmax = 0, xmax = 0;
+    for (int i = 0; i < n; i++) {
+      dmax = fmax(dmax, fabs(a[i] - o[i]));
+      xmax = fmax(xmax, fabs(a[i]));
+    }
+    ok = ok && dmax <= LU_SOLVE_REL * xmax;
     /* residual with the original matrix */
     double *x = N_VGetArrayPointer(xo), r = 0;
     for (int i = 0; i < n; i++) {
@@ -267,7 +279,7 @@ static void test_band(void) {
     if (piv) npiv++;
     else nnopiv++;
   }
-  CHECK(all, "band LU: factors and solutions bit-identical to SUNLinSol_Band in 20 random systems");
+  CHECK(all, "band LU: factors bit-identical to SUNLinSol_Band, solutions within %g, in 20 random systems", LU_SOLVE_REL);
   CHECK(npiv >= 5 && nnopiv >= 5, "the systems cover both: %d with row interchanges, %d without", npiv, nnopiv);
   CHECK(rmax < 1e-10, "residual max |A x - b| / max |b| = %.2g < 1e-10", rmax);
   /* a singular matrix: a zero column */
@@ -308,14 +320,29 @@ static void integration(int exchange) {
   if (c[0] && c[1]) {
     saren_climate_stats a = saren_climate_get_stats(c[0]), b = saren_climate_get_stats(c[1]);
     const char *name = exchange == SAREN_EXCHANGE_KINETIC ? "kinetic" : "equilibrium";
-    CHECK(a.phase_switches > 0, "%s: the run switches phases (%ld)", name, a.phase_switches);
-    CHECK(a.steps == b.steps && a.rhs_evals == b.rhs_evals && a.jac_evals == b.jac_evals &&
-              a.err_test_fails == b.err_test_fails && a.phase_switches == b.phase_switches,
-          "%s: same steps (%ld, %ld), RHS calls (%ld, %ld), Jacobians, failures and switches (%ld, %ld)", name, a.steps,
-          b.steps, a.rhs_evals, b.rhs_evals, a.phase_switches, b.phase_switches);
-    int n = saren_climate_state_length(c[0]);
-    CHECK(memcmp(saren_climate_state(c[0]), saren_climate_state(c[1]), (size_t)n * sizeof(double)) == 0,
-          "%s: final states bit-identical (%d unknowns)", name, n);
+    CHECK(a.phase_switches > 0 && b.phase_switches > 0, "%s: both runs switch phases (%ld, %ld)", name, a.phase_switches,
+          b.phase_switches);
+    if (exchange == SAREN_EXCHANGE_EQUILIBRIUM) {
+      enum { NMAX = 64 };
+      int N = saren_climate_layers(c[0]);
+      double T[2][NMAX], rh[2][NMAX], V[2][NMAX];
+      signed char ph[2][NMAX];
+      CHECK(N <= NMAX, "%d layers fit the comparison", N);
+      for (int k = 0; k < 2; k++) saren_climate_profiles(c[k], T[k], rh[k], V[k], ph[k]);
+      double dT = 0, dr = 0, dV = 0, Vm = 0;
+      int dp = 0;
+      for (int j = 0; j < N && j < NMAX; j++) {
+        dT = fmax(dT, fabs(T[0][j] - T[1][j]));
+        dr = fmax(dr, fabs(rh[0][j] - rh[1][j]) / rh[1][j]);
+        dV = fmax(dV, fabs(V[0][j] - V[1][j]));
+        Vm = fmax(Vm, V[1][j]);
+        dp += ph[0][j] != ph[1][j];
+      }
+      CHECK(dp == 0 && dT < 1e-5 && dr < 1e-6 && dV <= 1e-6 * Vm,
+            "%s: same phases (%d differ), T within %.2g K, RH within %.2g, V within %.2g of its largest value", name, dp, dT, dr,
+            Vm > 0 ? dV / Vm : dV);
+      CHECK(labs(a.steps - b.steps) <= b.steps / 100, "%s: steps within 1 %% (%ld, %ld)", name, a.steps, b.steps);
+    }
   }
   saren_climate_destroy(c[0]);
   saren_climate_destroy(c[1]);
