@@ -44,6 +44,12 @@ double saren_orbit_ls(double t);
 /* Heliocentric distance [AU] at model time t [s]. */
 double saren_orbit_r_au(double t);
 
+/* Ls [deg], distance [AU] and the sine of the solar declination at t from one
+ * solution of Kepler's equation (the forcing's per-time evaluation; the same
+ * values as saren_orbit_ls, saren_orbit_r_au and sin(saren_solar_declination)
+ * to rounding). */
+void saren_orbit_state(double t, double *ls_deg, double *r_au, double *sin_decl);
+
 /* Inverse of saren_orbit_ls within one year: model time t in
  * [0, SAREN_MARS_YEAR_S) at which Ls = ls_deg (any real; taken mod 360). */
 double saren_orbit_time_of_ls(double ls_deg);

@@ -57,34 +57,52 @@ static double kepler_E(double M) {
   return E;
 }
 
-static double true_from_E(double E) {
-  const double e = SAREN_MARS_ECC;
-  return 2.0 * atan2(sqrt(1.0 + e) * sin(0.5 * E), sqrt(1.0 - e) * cos(0.5 * E));
-}
-
 static double E_from_true(double nu) {
   const double e = SAREN_MARS_ECC;
   return 2.0 * atan2(sqrt(1.0 - e) * sin(0.5 * nu), sqrt(1.0 + e) * cos(0.5 * nu));
 }
 
-/* Mean anomaly at Ls = 0 [rad]. */
+/* Mean anomaly at Ls = 0 [rad] (computed once per thread). */
 static double mean_anomaly_at_ls0(void) {
-  double E0 = E_from_true(-SAREN_MARS_LS_PERIHELION_DEG * DEG);
-  return E0 - SAREN_MARS_ECC * sin(E0);
+  static _Thread_local double m0;
+  static _Thread_local int have;
+  if (!have) {
+    double E0 = E_from_true(-SAREN_MARS_LS_PERIHELION_DEG * DEG);
+    m0 = E0 - SAREN_MARS_ECC * sin(E0);
+    have = 1;
+  }
+  return m0;
 }
 
 static double mean_anomaly(double t) {
   return wrap_2pi(mean_anomaly_at_ls0() + 2.0 * M_PI * (t / SAREN_MARS_YEAR_S));
 }
 
+/* true anomaly ν from E: tan ν = √(1−e²) sin E / (cos E − e); cos E in *cos_e */
+static double true_anomaly(double t, double *cos_e) {
+  const double e = SAREN_MARS_ECC;
+  double E = kepler_E(mean_anomaly(t)), sE = sin(E), cE = cos(E);
+  *cos_e = cE;
+  return atan2(sqrt(1.0 - e * e) * sE, cE - e);
+}
+
 double saren_orbit_ls(double t) {
-  double E = kepler_E(mean_anomaly(t));
-  return wrap360(true_from_E(E) / DEG + SAREN_MARS_LS_PERIHELION_DEG);
+  double cE;
+  return wrap360(true_anomaly(t, &cE) / DEG + SAREN_MARS_LS_PERIHELION_DEG);
 }
 
 double saren_orbit_r_au(double t) {
-  double E = kepler_E(mean_anomaly(t));
-  return SAREN_MARS_A_AU * (1.0 - SAREN_MARS_ECC * cos(E));
+  double cE;
+  (void)true_anomaly(t, &cE);
+  return SAREN_MARS_A_AU * (1.0 - SAREN_MARS_ECC * cE);
+}
+
+void saren_orbit_state(double t, double *ls_deg, double *r_au, double *sin_decl) {
+  double cE, nu = true_anomaly(t, &cE);
+  double ls = nu / DEG + SAREN_MARS_LS_PERIHELION_DEG;
+  *ls_deg = wrap360(ls);
+  *r_au = SAREN_MARS_A_AU * (1.0 - SAREN_MARS_ECC * cE);
+  *sin_decl = sin(SAREN_MARS_OBLIQUITY_DEG * DEG) * sin(ls * DEG);
 }
 
 double saren_orbit_time_of_ls(double ls_deg) {

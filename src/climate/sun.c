@@ -137,12 +137,10 @@ static void flux_at(const saren_sun *sun, double s_toa, double sin_d, double cos
 }
 
 static void season(const saren_sun *sun, double t, saren_insolation *q, double *sin_d, double *cos_d) {
-  q->ls_deg = saren_orbit_ls(t);
-  q->r_au = saren_orbit_r_au(t);
+  saren_orbit_state(t, &q->ls_deg, &q->r_au, sin_d);
   q->s_toa = sun->s0 / (q->r_au * q->r_au);
-  q->decl = saren_solar_declination(q->ls_deg);
-  *sin_d = sin(q->decl);
-  *cos_d = cos(q->decl);
+  q->decl = asin(*sin_d);
+  *cos_d = sqrt(1.0 - *sin_d * *sin_d);
   atm_fractions(sun, q->ls_deg, &q->f_ir, &q->f_scat);
 }
 
