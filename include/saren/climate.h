@@ -97,6 +97,7 @@ typedef struct saren_climate_def {
   int forcing;            /* saren_climate_forcing */
   int solver;             /* saren_climate_solver */
   int linalg;             /* saren_climate_linalg (band solver; the dense one is always the library's) */
+  double nonlin_coef;     /* CVODE's Newton convergence coefficient (CVodeSetNonlinConvCoef; 0.01, CVODE's own 0.1) */
   int tangent_roots;      /* 1: stop at the extrema of each layer's humidity root near 0, so that a crossing of DRH
                              or ERH and back inside one step is not missed (docs/climate-numerics.md) */
   int flat_column;        /* 1: a flat column beside the slope gives the terrain IR (design §2); 0: T_flat = T_slope */

@@ -48,6 +48,10 @@ saren_climate_def saren_default_climate_def(void) {
   d.linalg = SAREN_LINALG_SAREN;
   d.flat_column = 1;
   d.tangent_roots = 1;
+  /* a tenth of CVODE's 0.1: the corrector, which is also the local error estimate, is converged
+   * further, so fewer error tests fail on its noise; at Palikir 20 % fewer steps for 1 % more
+   * RHS calls (docs/climate-numerics.md, "Newton convergence") */
+  d.nonlin_coef = 0.01;
   d.t_start = 0.0;
   d.t_init = NAN;
   d.v_init = 0.0;
@@ -217,6 +221,7 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
   CV_CHECK(CVodeSetMaxNumSteps(c->cv, c->def.max_steps));
   CV_CHECK(CVodeSetMaxErrTestFails(c->cv, 20));
   CV_CHECK(CVodeSetMaxConvFails(c->cv, 50));
+  CV_CHECK(CVodeSetNonlinConvCoef(c->cv, c->def.nonlin_coef));
   if (c->def.max_step > 0) CV_CHECK(CVodeSetMaxStep(c->cv, c->def.max_step));
   CV_CHECK(CVodeRootInit(c->cv, c->nroots, g_roots));
   if (c->tangent) {
@@ -275,6 +280,7 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   const char *bad = NULL;
   if (!(def->rtol > 0 && def->rtol < 1)) bad = "rtol must be in (0, 1)";
   else if (!(def->atol > 0)) bad = "atol must be > 0";
+  else if (!(def->nonlin_coef > 0 && def->nonlin_coef <= 1)) bad = "nonlin_coef must be in (0, 1]";
   else if (!(p->porosity > 0 && p->porosity < 1)) bad = "porosity must be in (0, 1)";
   else if (!(p->grain_diameter > 0)) bad = "grain_diameter must be > 0";
   else if (!(p->tortuosity >= 1)) bad = "tortuosity must be >= 1";
