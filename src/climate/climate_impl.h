@@ -38,6 +38,7 @@ struct saren_climate {
   double force_t;
   col_forcing_value force_v;
   double *zc, *dz, *h; /* centre depth [m], thickness [m], centre spacing h[j] = zc[j+1]-zc[j] */
+  double *rdz, *rh;    /* 1/dz, 1/h: the RHS multiplies (its divisions were ~10 % of a site year) */
   double n_c;        /* contacts per m^3 */
   double R_grain;    /* grain radius [m] */
   double w_per_v;    /* w [kg m^-3] per bridge volume V [m^3]: rho_w n_c */

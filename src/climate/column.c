@@ -76,6 +76,10 @@ saren_status col_setup_grid(saren_climate *c, saren_error *err) {
     top += c->dz[j];
   }
   for (int j = 0; j + 1 < N; j++) c->h[j] = c->zc[j + 1] - c->zc[j];
+  for (int j = 0; j < N; j++) {
+    c->rdz[j] = 1.0 / c->dz[j];
+    c->rh[j] = j + 1 < N ? 1.0 / c->h[j] : 0.0;
+  }
   return SAREN_OK;
 }
 
@@ -250,7 +254,7 @@ void col_layer_get(const saren_climate *c, int j, const double *y, int ph, col_l
  * right (f convex increasing), converged to machine precision. */
 static double solve_skin(double q_abs, double e_coef, double c_top, double T0) {
   double T = T0;
-  double Trad = q_abs > 0 ? pow(q_abs / e_coef, 0.25) : 0.0;
+  double Trad = q_abs > 0 ? sqrt(sqrt(q_abs / e_coef)) : 0.0; /* (q/e)^(1/4), the radiative bound */
   if (Trad > T) T = Trad;
   for (int it = 0; it < 60; it++) {
     double T3 = T * T * T;
@@ -348,8 +352,12 @@ void col_rhs(saren_climate *c, double t, const double *y, double *ydot) {
   const col_params *p = &c->p;
   top_state ts;
   top_boundary(c, t, y, &ts);
-  const double k = p->conductivity, rc = p->heat_capacity, phi = p->porosity;
+  const double k = p->conductivity, rrc = 1.0 / p->heat_capacity, phi = p->porosity, rphi = 1.0 / phi;
   const double dfac = phi / p->tortuosity;
+  /* D_eff at a face: dcoef (T_face / T_ref)^exp, saren_vapour_diffusivity with its constants hoisted */
+  const saren_climate_def *def = &c->def;
+  const double dcoef = dfac * def->diffusivity * (def->diff_p_ref / ts.p), rtref = 1.0 / def->diff_t_ref;
+  const double dexp = def->diff_t_exp;
   const int heat = p->heat_mode != COL_HEAT_OFF;
   const int flat = iF > 0;
   col_layer *L = c->lay;
@@ -361,7 +369,7 @@ void col_rhs(saren_climate *c, double t, const double *y, double *ydot) {
     Jin = 0;
   } else {
     double T0 = y[IT];
-    double Dt = dfac * saren_vapour_diffusivity(&c->def, 0.5 * (T0 + ts.Ts), ts.p);
+    double Dt = dfac * saren_vapour_diffusivity(def, 0.5 * (T0 + ts.Ts), ts.p);
     Jin = Dt * (ts.rho_top - L[0].rho) / (0.5 * c->dz[0]);
   }
   for (int j = 0; j < N; j++) {
@@ -369,30 +377,30 @@ void col_rhs(saren_climate *c, double t, const double *y, double *ydot) {
     double *d = ydot + nv * j;
     double Fout, Jout, Ffout = 0;
     if (j + 1 < N) {
-      const double *u = l + nv;
-      Fout = k * (l[IT] - u[IT]) / c->h[j];
-      double Dm = dfac * saren_vapour_diffusivity(&c->def, 0.5 * (l[IT] + u[IT]), ts.p);
-      Jout = Dm * (L[j].rho - L[j + 1].rho) / c->h[j];
-      if (flat) Ffout = k * (l[iF] - u[iF]) / c->h[j];
+      const double *u = l + nv, rh = c->rh[j];
+      Fout = k * (l[IT] - u[IT]) * rh;
+      double Dm = dcoef * pow(0.5 * (l[IT] + u[IT]) * rtref, dexp);
+      Jout = Dm * (L[j].rho - L[j + 1].rho) * rh;
+      if (flat) Ffout = k * (l[iF] - u[iF]) * rh;
     } else {
-      Fout = -c->def.geothermal_flux;
+      Fout = -def->geothermal_flux;
       Jout = 0;
-      if (flat) Ffout = -c->def.geothermal_flux;
+      if (flat) Ffout = -def->geothermal_flux;
     }
-    double dzj = c->dz[j], E;
+    double dzj = c->dz[j], rdz = c->rdz[j], E;
     if (c->eq) {
       /* d(φρ + w)/dt is the vapour convergence; the bridges take dw/dm of it (at fixed T:
        * the share moved by the temperature change alone is of order φ ∂ρ_eq/∂T and is
        * left out of the latent heat, which is itself < 1e-3 K per sol here) */
-      d[IM] = (Jin - Jout) / dzj;
+      d[IM] = (Jin - Jout) * rdz;
       E = L[j].dwdm * d[IM];
     } else {
       E = exchange(c, c->phase[j], l[IT], l[IR], l[IW], ts.p);
-      d[IR] = (Jin - Jout - E * dzj) / (phi * dzj);
+      d[IR] = ((Jin - Jout) * rdz - E) * rphi;
       d[IW] = E;
     }
-    d[IT] = heat ? (Fin - Fout + (p->latent_heat ? SAREN_LATENT_VAP * E * dzj : 0.0)) / (rc * dzj) : 0.0;
-    if (flat) d[iF] = heat ? (Ffin - Ffout) / (rc * dzj) : 0.0;
+    d[IT] = heat ? (Fin - Fout + (p->latent_heat ? SAREN_LATENT_VAP * E * dzj : 0.0)) * rdz * rrc : 0.0;
+    if (flat) d[iF] = heat ? (Ffin - Ffout) * rdz * rrc : 0.0;
     Fin = Fout;
     Jin = Jout;
     Ffin = Ffout;

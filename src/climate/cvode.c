@@ -317,6 +317,8 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->zc = calloc((size_t)N, sizeof(double));
   c->dz = calloc((size_t)N, sizeof(double));
   c->h = calloc((size_t)N, sizeof(double));
+  c->rdz = calloc((size_t)N, sizeof(double));
+  c->rh = calloc((size_t)N, sizeof(double));
   c->y = calloc((size_t)(c->n + N) + 1, sizeof(double)); /* unknowns, then frozen water per layer */
   c->lay = calloc((size_t)N, sizeof(col_layer));
   c->ytmp = calloc((size_t)c->n + 1, sizeof(double));
@@ -325,7 +327,7 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   for (int k = 0; c->tan_quiet && k < N; k++) c->tan_quiet[k] = -INFINITY;
   c->phase = calloc((size_t)N, 1);
   c->rootsfound = calloc((size_t)c->nroots + 1, sizeof(int));
-  if (!c->zc || !c->dz || !c->h || !c->y || !c->lay || !c->ytmp || !c->ydot || !c->tan_quiet || !c->phase || !c->rootsfound) {
+  if (!c->zc || !c->dz || !c->h || !c->rdz || !c->rh || !c->y || !c->lay || !c->ytmp || !c->ydot || !c->tan_quiet || !c->phase || !c->rootsfound) {
     saren_fail(err, SAREN_ENOMEM, "climate: out of memory");
     saren_climate_destroy(c);
     return NULL;
@@ -379,6 +381,8 @@ void saren_climate_destroy(saren_climate *c) {
   free(c->zc);
   free(c->dz);
   free(c->h);
+  free(c->rdz);
+  free(c->rh);
   free(c->y);
   free(c->lay);
   free(c->ytmp);
