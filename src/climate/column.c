@@ -436,6 +436,8 @@ static void thresholds(const saren_climate *c, double T, double *wet, double *dr
   }
 }
 
+/* RH margin of the cheap bound in humidity_root (>= TANGENCY_NEAR) */
+#define ROOT_BOUND_MARGIN (2 * TANGENCY_NEAR)
 #define ROOT_T_SCALE 1.0 /* K per unit of RH in the ABSENT layers' combined root (only its sign matters) */
 
 /* the humidity root of layer j in phase ph (slot 2j): ABSENT: min(RH - DRH, (T - T_e)/1 K),
@@ -450,9 +452,17 @@ static double humidity_root(const saren_climate *c, int j, int ph, const double 
   if (ph == SAREN_PHASE_ABSENT && dT < -2.0) return dT;
   col_layer s;
   col_layer_get(c, j, y, ph, &s);
-  double T = s.T, rsl = rho_sat_liq(T);
-  double wet, dry;
+  double T = s.T, wet, dry;
   thresholds(c, T, &wet, &dry);
+  if (ph == SAREN_PHASE_ABSENT && T < SAREN_T_MELT) {
+    /* below 273.15 K p_sat,ice < p_sat,liq (the two fits cross at 273.158 K; test_climate_laws), so RH_liq < RH_ice: where RH_ice is
+     * already ROOT_BOUND_MARGIN below the threshold, the root is returned as RH_ice - DRH
+     * (one exp instead of Murphy-Koop's log, tanh and exp). Same sign as the exact root,
+     * and below -TANGENCY_NEAR like it, so no root or tangency slot sees the difference. */
+    double bound = s.rho / rho_sat_ice(T) - wet;
+    if (bound < -ROOT_BOUND_MARGIN) return fmin(bound, dT);
+  }
+  double rsl = rho_sat_liq(T);
   if (ph == SAREN_PHASE_ABSENT) return fmin(s.rho / rsl - wet, dT);
   double req = c->eq ? s.rho : rho_eq_of(c, ph, T, s.w, rsl);
   return req / rsl - dry;

@@ -11,6 +11,10 @@ int main(void) {
   CHECK_REL(saren_psat_liquid(273.16), 611.657, 0.002, "p_sat,liq(273.16 K) [Pa]");
   CHECK(saren_psat_liquid(250.0) > saren_psat_ice(250.0) && saren_psat_liquid(200.0) > saren_psat_ice(200.0),
         "supercooled liquid has the higher vapour pressure below 273 K");
+  /* ... at every temperature below 273.15 K: the ABSENT root's cheap bound RH_liq < RH_ice relies on it */
+  double worst = 0;
+  for (double T = 100.0; T < SAREN_T_MELT; T += 0.01) worst = fmax(worst, saren_psat_ice(T) / saren_psat_liquid(T));
+  CHECK(worst < 1.0, "p_ice/p_liq < 1 on 100-273.15 K (largest %.6f)", worst);
   /* the ice/liquid ratio follows exp(-L_f/(R T) (1 - T/T_t)) roughly: at 250 K about 0.8 */
   double r = saren_psat_ice(250.0) / saren_psat_liquid(250.0);
   CHECK(r > 0.75 && r < 0.85, "p_ice/p_liq at 250 K = %.3f in (0.75, 0.85)", r);
