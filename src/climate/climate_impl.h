@@ -66,7 +66,7 @@ struct saren_climate {
   int *rootsfound;
   double *ytmp;
   double *ydot;      /* y' for the tangency roots (length n) */
-  double *tan_quiet; /* per tangency slot (N): quiet until this time [s] */
+  double *tan_quiet; /* per tangency slot (2N: humidity, then temperature): quiet until this time [s] */
   saren_climate_stats acc; /* counters summed over earlier re-initialisations */
   char cv_msg[200];        /* last message of CVODE's error handler */
   int last_event_layer;
@@ -81,16 +81,19 @@ void col_roots(saren_climate *c, double t, const double *y, double *g);
 /* Tangency roots (with def.tangent_roots): slot 2N+1+j is the rate of layer j's
  * humidity root where that root is within TANGENCY_NEAR of 0 (ABSENT: RH - DRH, at
  * its maximum; LIQUID: a_w - ERH, at its minimum), signed to fall through 0 at that
- * extremum, and 1 elsewhere. It stops the integrator where a crossing and its return
- * inside one step would be stepped over. col_tangency_near tells whether any slot is
- * live (from g's first 2N slots), i.e. whether y' is needed. The T - T_e root has
- * none: a dip of 0.01 K below the eutectic was caught without one. */
+ * extremum, and 1 elsewhere; slot 3N+1+j the same for its temperature where a brine
+ * is within TANGENCY_NEAR_T above the freezing point (at its minimum) or a frozen
+ * bridge within it below (at its maximum). They stop the integrator where a crossing
+ * and its return inside one step would be stepped over (a dip 0.01 K below the
+ * eutectic for 20 min was, at the defaults of 538dee1). col_tangency_near tells
+ * whether any slot is live (from g's first 2N slots), i.e. whether y' is needed. */
 #define TANGENCY_NEAR 0.05 /* RH units (or K for the T branch of an ABSENT root) */
+#define TANGENCY_NEAR_T 0.05 /* K */
 #define TANGENCY_DT 1.0    /* s: difference quotient along y' */
 #define TANGENCY_QUIET 60.0 /* s: a slot stays at -1 after its root (see col_tangency_quiet) */
 int col_tangency_near(const saren_climate *c, const double *g);
 void col_tangency_roots(saren_climate *c, double t, const double *y, const double *ydot, double *g);
-/* After a return at tangency roots (found: CVodeGetRootInfo): those slots read -1
+/* After a return at tangency roots (found: CVodeGetRootInfo; 2N slots): those slots read -1
  * for TANGENCY_QUIET s. At the extremum the rate is 0 to rounding, and its sign
  * noise would otherwise return the same root again and again (seen in the first
  * milliseconds of a kinetic-exchange run); -1 -> rate afterwards is a rise, which

@@ -24,7 +24,7 @@
  * (solved by Newton in every RHS call, so that the Jacobian stays banded);
  * ρ(0) = min(ρ_atm, ρ_sat,ice(T_s)) at distance dz_0/2 (min rounded: (ρ_atm⁻³² + ρ_sat⁻³²)^(−1/32)). Bottom: zero vapour flux, heat flux G.
  *
- * Roots (2 per layer, + 1 for the volume threshold, + 1 per layer with tangency roots):
+ * Roots (2 per layer, + 1 for the volume threshold, + 2 per layer with tangency roots):
  *   g_2j   humidity: ABSENT: min(RH_l − DRH(T), (T − T_e)/1 K) (salt) | RH_l − RH_cap (capillary; the same
  *          min with the freezing point), RH_l = ρ/ρ_sat,liq(T) of the pore;
  *          LIQUID: ρ_eq/ρ_sat,liq − ERH (salt: the brine's a_w) | − RH_cap (capillary: the Kelvin factor),
@@ -33,6 +33,7 @@
  *   g_2N   V(z_th) − V_th
  *   g_2N+1+j  tangency (equilibrium exchange, def.tangent_roots): the rate of g_2j near 0,
  *          falling through 0 at its extremum (col_tangency_roots)
+ *   g_3N+1+j  tangency of T near T_e in LIQUID and FROZEN layers, the same way
  * The forcing's discontinuities (zeros of sun_g(t): sunrise, sunset) are not roots: they
  * depend on t alone and are CVODE stop times (cvode.c, next_discontinuity). */
 #include <float.h>
@@ -498,42 +499,56 @@ void col_roots(saren_climate *c, double t, const double *y, double *g) {
    * col_tangency_roots gives the rate; set here so that they do not depend on whether
    * another layer made that call */
   if (c->tangent)
-    for (int j = 0; j < N; j++) g[2 * N + 1 + j] = t < c->tan_quiet[j] ? -1.0 : 1.0;
+    for (int k = 0; k < 2 * N; k++) g[2 * N + 1 + k] = t < c->tan_quiet[k] ? -1.0 : 1.0;
 }
 
-/* layer j's tangency slot is live: its humidity root is within TANGENCY_NEAR of 0 */
+/* layer j's humidity tangency slot is live: its humidity root is within TANGENCY_NEAR of 0 */
 static int tangency_live(const saren_climate *c, int j, const double *g) {
   int ph = c->phase[j];
   return (ph == SAREN_PHASE_ABSENT && g[2 * j] > -TANGENCY_NEAR) || (ph == SAREN_PHASE_LIQUID && g[2 * j] < TANGENCY_NEAR);
 }
 
+/* its temperature slot: a brine within TANGENCY_NEAR_T above the freezing point, a frozen
+ * bridge within it below (g[2j + 1] = T - T_e in both phases) */
+static int tangency_live_T(const saren_climate *c, int j, const double *g) {
+  int ph = c->phase[j];
+  return (ph == SAREN_PHASE_LIQUID && g[2 * j + 1] < TANGENCY_NEAR_T) ||
+         (ph == SAREN_PHASE_FROZEN && g[2 * j + 1] > -TANGENCY_NEAR_T);
+}
+
 int col_tangency_near(const saren_climate *c, const double *g) {
   for (int j = 0; j < c->N; j++)
-    if (tangency_live(c, j, g)) return 1;
+    if (tangency_live(c, j, g) || tangency_live_T(c, j, g)) return 1;
   return 0;
 }
 
 void col_tangency_quiet(saren_climate *c, double t, const int *found) {
-  for (int k = 0; k < c->N; k++)
+  for (int k = 0; k < 2 * c->N; k++)
     if (found[2 * c->N + 1 + k]) c->tan_quiet[k] = t + TANGENCY_QUIET;
 }
+
+/* at the extremum itself a rate can be exactly 0 over a few ulps of t, which CVODE
+ * refuses as a root "at and very near" the last one: count it as past the extremum */
+static double falling(double x) { return x != 0.0 ? x : -DBL_MIN; }
 
 void col_tangency_roots(saren_climate *c, double t, const double *y, const double *ydot, double *g) {
   const int N = c->N, nv = c->nv;
   double *yt = c->ytmp; /* only layer j's entries are written and read (humidity_root) */
   for (int j = 0; j < N; j++) {
     int ph = c->phase[j];
+    if (t >= c->tan_quiet[N + j] && tangency_live_T(c, j, g)) {
+      /* dT/dt rises through 0 at a brine's temperature minimum, falls at a frozen bridge's maximum */
+      double rate = ydot[nv * j + IT];
+      g[3 * N + 1 + j] = falling(ph == SAREN_PHASE_LIQUID ? -rate : rate);
+    }
     if (t < c->tan_quiet[j] || !tangency_live(c, j, g)) continue; /* col_roots set the slot */
     double h = g[2 * j];
     /* dh/dt along the solution: a difference quotient of the layer's root over
      * TANGENCY_DT seconds of y' (the layer's root reads its own unknowns only) */
     for (int a = 0; a < nv; a++) yt[nv * j + a] = y[nv * j + a] + TANGENCY_DT * ydot[nv * j + a];
     double rate = (humidity_root(c, j, ph, yt) - h) / TANGENCY_DT;
-    /* falls through 0 at a maximum of an ABSENT layer's root, at a minimum of a LIQUID one's;
-     * at the extremum itself the quotient can be exactly 0 over a few ulps of t, which
-     * CVODE refuses as a root "at and very near" the last one: count it as past the extremum */
-    double gx = ph == SAREN_PHASE_ABSENT ? rate : -rate;
-    g[2 * N + 1 + j] = gx != 0.0 ? gx : -DBL_MIN;
+    /* falls through 0 at a maximum of an ABSENT layer's root, at a minimum of a LIQUID one's */
+    g[2 * N + 1 + j] = falling(ph == SAREN_PHASE_ABSENT ? rate : -rate);
   }
 }
 
@@ -741,7 +756,7 @@ void saren_climate_roots(saren_climate *c, double t, const double *y, double *g)
 void col_state_changed(saren_climate *c) {
   c->force_cached = 0;                 /* the forcing may have changed with the state (tests) */
   c->disc_t = c->disc_end = -INFINITY; /* the jumps ahead are searched again from t */
-  for (int k = 0; c->tan_quiet && k < c->N; k++) c->tan_quiet[k] = -INFINITY; /* t may have gone back */
+  for (int k = 0; c->tan_quiet && k < 2 * c->N; k++) c->tan_quiet[k] = -INFINITY; /* t may have gone back */
   c->need_reinit = 1;
 }
 

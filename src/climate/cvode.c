@@ -310,7 +310,7 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   /* equilibrium exchange only: with kinetic exchange the millisecond exchange mode makes
    * the rates chatter about 0 in the first seconds (endless empty root returns) */
   c->tangent = def->tangent_roots && c->eq;
-  c->nroots = 2 * c->N + 1 + (c->tangent ? c->N : 0);
+  c->nroots = 2 * c->N + 1 + (c->tangent ? 2 * c->N : 0);
   c->disc_t = c->disc_end = -INFINITY;
   c->last_event_layer = -1;
   int N = c->N > 0 ? c->N : 1;
@@ -323,8 +323,8 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->lay = calloc((size_t)N, sizeof(col_layer));
   c->ytmp = calloc((size_t)c->n + 1, sizeof(double));
   c->ydot = calloc((size_t)c->n + 1, sizeof(double));
-  c->tan_quiet = calloc((size_t)N, sizeof(double));
-  for (int k = 0; c->tan_quiet && k < N; k++) c->tan_quiet[k] = -INFINITY;
+  c->tan_quiet = calloc((size_t)(2 * N), sizeof(double));
+  for (int k = 0; c->tan_quiet && k < 2 * N; k++) c->tan_quiet[k] = -INFINITY;
   c->phase = calloc((size_t)N, 1);
   c->rootsfound = calloc((size_t)c->nroots + 1, sizeof(int));
   if (!c->zc || !c->dz || !c->h || !c->rdz || !c->rh || !c->y || !c->lay || !c->ytmp || !c->ydot || !c->tan_quiet || !c->phase || !c->rootsfound) {

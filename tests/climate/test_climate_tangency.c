@@ -10,8 +10,9 @@
  *    roots this build steps over it);
  *  - a temperature that dips just below the eutectic (by 0.01 K, ~1260 s
  *    below it) once per sol freezes a brine in every dip, as in the
- *    reference: the T - T_e root needs no tangency slot (its steps are short
- *    enough there);
+ *    reference (the temperature's tangency slot: at CVODE's Newton coefficient
+ *    0.01, the default since 538dee1, the steps there are longer and without
+ *    that slot 2 of the 4 dips are stepped over);
  *  - without them the test prints how many were missed (not asserted: it
  *    depends on the step sizes CVODE happens to choose). */
 #include <math.h>
