@@ -71,8 +71,12 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
 void year_record_free(year_record *r) {
   free(r->v1);
   free(r->v5);
-  free(r->ev1);
-  free(r->ev5);
+  free(r->q1);
+  free(r->q5);
+  free(r->dry1.ls);
+  free(r->dry5.ls);
+  free(r->wet1.ls);
+  free(r->wet5.ls);
   free(r->y_end);
   free(r->tol_end);
   memset(r, 0, sizeof *r);
@@ -91,20 +95,41 @@ int climate_layer_of_depth(const saren_climate *c, double z) {
   return saren_climate_layers(c) - 1;
 }
 
-static void push_event(double **v, int *n, int *cap, double x) {
-  if (*n >= *cap) {
-    int nc = *cap ? 2 * *cap : 64;
-    double *p = realloc(*v, sizeof(double) * (size_t)nc);
-    if (!p) return;
-    *v = p;
-    *cap = nc;
-  }
-  (*v)[(*n)++] = x;
+int year_record_alloc(year_record *rec, int n) {
+  rec->n = n;
+  rec->v1 = calloc((size_t)n + 1, sizeof(double));
+  rec->v5 = calloc((size_t)n + 1, sizeof(double));
+  rec->q1 = calloc((size_t)n + 1, 1);
+  rec->q5 = calloc((size_t)n + 1, 1);
+  return !rec->v1 || !rec->v5 || !rec->q1 || !rec->q5;
 }
 
-void climate_record_drying(year_record *rec, int p1, int q1, int p5, int q5, double ls) {
-  if (p1 == SAREN_PHASE_LIQUID && saren_phase_is_dry(q1)) push_event(&rec->ev1, &rec->ne1, &rec->cap1, ls);
-  if (p5 == SAREN_PHASE_LIQUID && saren_phase_is_dry(q5)) push_event(&rec->ev5, &rec->ne5, &rec->cap5, ls);
+void year_record_sample(year_record *rec, int i, const saren_climate *c) {
+  rec->v1[i] = saren_climate_volume_at_depth(c, 0.01);
+  rec->v5[i] = saren_climate_volume_at_depth(c, 0.05);
+  rec->q1[i] = (signed char)saren_climate_phase_at_depth(c, 0.01);
+  rec->q5[i] = (signed char)saren_climate_phase_at_depth(c, 0.05);
+}
+
+static void push_event(event_list *e, double x) {
+  if (e->n >= e->cap) {
+    int nc = e->cap ? 2 * e->cap : 64;
+    double *p = realloc(e->ls, sizeof(double) * (size_t)nc);
+    if (!p) return;
+    e->ls = p;
+    e->cap = nc;
+  }
+  e->ls[e->n++] = x;
+}
+
+static void record_one(event_list *dry, event_list *wet, int p, int q, double ls) {
+  if (p == SAREN_PHASE_LIQUID && saren_phase_is_dry(q)) push_event(dry, ls);
+  if (saren_phase_is_dry(p) && q == SAREN_PHASE_LIQUID) push_event(wet, ls);
+}
+
+void climate_record_switch(year_record *rec, int p1, int q1, int p5, int q5, double ls) {
+  record_one(&rec->dry1, &rec->wet1, p1, q1, ls);
+  record_one(&rec->dry5, &rec->wet5, p5, q5, ls);
 }
 
 #include "climate/column.h" /* saren_climate_set_state */
@@ -118,9 +143,11 @@ int climate_run_span(const saren_site *site, const saren_climate_def *def, doubl
   if (!c) return 1;
   if (y && saren_climate_set_state(c, y, phase, err) != SAREN_OK) { saren_climate_destroy(c); return 1; }
   int n = (int)floor(span / dt + 1e-9);
-  rec->n = n;
-  rec->v1 = calloc((size_t)n, sizeof(double));
-  rec->v5 = calloc((size_t)n, sizeof(double));
+  if (year_record_alloc(rec, n)) {
+    saren_climate_destroy(c);
+    saren_fail(err, SAREN_ENOMEM, "climate: out of memory for %d samples", n);
+    return 1;
+  }
   int j1 = climate_layer_of_depth(c, 0.01), j5 = climate_layer_of_depth(c, 0.05);
   signed char ph[256];
   saren_climate_profiles(c, NULL, NULL, NULL, ph);
@@ -135,13 +162,12 @@ int climate_run_span(const saren_site *site, const saren_climate_def *def, doubl
       if (saren_climate_advance_to_event(c, tt, &te, &kind, err) != SAREN_OK) { rc = 1; break; }
       if (kind != SAREN_EVENT_NONE) {
         int q1 = saren_climate_phase_at_depth(c, 0.01), q5 = saren_climate_phase_at_depth(c, 0.05);
-        climate_record_drying(rec, p1, q1, p5, q5, saren_climate_ls(c));
+        climate_record_switch(rec, p1, q1, p5, q5, saren_climate_ls(c));
         p1 = q1;
         p5 = q5;
       }
     }
-    rec->v1[i] = saren_climate_volume_at_depth(c, 0.01);
-    rec->v5[i] = saren_climate_volume_at_depth(c, 0.05);
+    year_record_sample(rec, i, c);
   }
   rec->wall_s = climate_wall_now() - w0;
   rec->cpu_s = climate_cpu_now() - c0;
@@ -173,39 +199,43 @@ static double nearest_event(const double *ev, int n, double x) {
   return best;
 }
 
-void climate_compare(const year_record *rec, const year_record *ref, double *ev1, double *ev5, double *els,
-                     int *nmismatch) {
-  double m1 = 0, m5 = 0, e1 = 0, e5 = 0;
-  int n = rec->n < ref->n ? rec->n : ref->n;
-  for (int i = 0; i < n; i++) {
-    if (ref->v1[i] > m1) m1 = ref->v1[i];
-    if (ref->v5[i] > m5) m5 = ref->v5[i];
-  }
-  for (int i = 0; i < n; i++) {
-    double a = fabs(rec->v1[i] - ref->v1[i]), b = fabs(rec->v5[i] - ref->v5[i]);
-    if (a > e1) e1 = a;
-    if (b > e5) e5 = b;
-  }
-  *ev1 = m1 > 0 ? e1 / m1 : e1;
-  *ev5 = m5 > 0 ? e5 / m5 : e5;
-  /* events pair up when they lie within EVENT_MATCH_LS of each other; the rest are
-   * unmatched (a switch that happens in one run only), not timing errors */
+/* largest |ΔLs| of the events of a and b paired within EVENT_MATCH_LS; *unpaired += the rest */
+static double pair_events(const event_list *a, const event_list *b, int *unpaired) {
   double worst = 0;
-  const double *A[2] = {rec->ev1, rec->ev5}, *B[2] = {ref->ev1, ref->ev5};
-  int na[2] = {rec->ne1, rec->ne5}, nb[2] = {ref->ne1, ref->ne5};
-  int mism = 0;
-  for (int k = 0; k < 2; k++) {
-    for (int i = 0; i < nb[k]; i++) {
-      double best = nearest_event(A[k], na[k], B[k][i]);
-      if (best <= EVENT_MATCH_LS) {
-        if (best > worst) worst = best;
-      } else {
-        mism++;
-      }
-    }
-    for (int m = 0; m < na[k]; m++) /* events of rec without a reference partner */
-      if (nearest_event(B[k], nb[k], A[k][m]) > EVENT_MATCH_LS) mism++;
+  for (int i = 0; i < b->n; i++) {
+    double best = nearest_event(a->ls, a->n, b->ls[i]);
+    if (best <= EVENT_MATCH_LS) worst = fmax(worst, best);
+    else (*unpaired)++;
   }
-  *els = worst;
-  *nmismatch = mism;
+  for (int m = 0; m < a->n; m++) /* events of a without a partner in b */
+    if (nearest_event(b->ls, b->n, a->ls[m]) > EVENT_MATCH_LS) (*unpaired)++;
+  return worst;
+}
+
+/* V errors at one depth: all samples, samples in the same phase, straddling samples */
+static void v_errors(const double *v, const double *vr, const signed char *q, const signed char *qr, int n,
+                     double *all, double *same, int *straddle) {
+  double vmax = 0, e = 0, es = 0;
+  int ns = 0;
+  for (int i = 0; i < n; i++) vmax = fmax(vmax, vr[i]);
+  for (int i = 0; i < n; i++) {
+    double d = fabs(v[i] - vr[i]);
+    e = fmax(e, d);
+    if (q[i] == qr[i]) es = fmax(es, d);
+    else ns++;
+  }
+  *all = vmax > 0 ? e / vmax : e;
+  *same = vmax > 0 ? es / vmax : es;
+  *straddle = ns;
+}
+
+climate_errors climate_compare(const year_record *rec, const year_record *ref) {
+  climate_errors r;
+  memset(&r, 0, sizeof r);
+  int n = rec->n < ref->n ? rec->n : ref->n;
+  v_errors(rec->v1, ref->v1, rec->q1, ref->q1, n, &r.v1, &r.v1_same, &r.straddle1);
+  v_errors(rec->v5, ref->v5, rec->q5, ref->q5, n, &r.v5, &r.v5_same, &r.straddle5);
+  r.ls_dry = fmax(pair_events(&rec->dry1, &ref->dry1, &r.unmatched), pair_events(&rec->dry5, &ref->dry5, &r.unmatched));
+  r.ls_wet = fmax(pair_events(&rec->wet1, &ref->wet1, &r.unmatched), pair_events(&rec->wet5, &ref->wet5, &r.unmatched));
+  return r;
 }

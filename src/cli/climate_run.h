@@ -33,13 +33,20 @@ typedef struct climate_opts {
 /* Fill defaults and keys; returns the number of keys. */
 int climate_keys(climate_opts *o, saren_key *keys, int max);
 
-/* Record of one year: V at 1 and 5 cm every `dt`, and the Ls of the drying
- * (LIQUID -> ABSENT or RESIDUE) events of the layers holding 1 and 5 cm. */
+/* Ls [deg] of a layer's switches of one kind */
+typedef struct event_list {
+  double *ls;
+  int n, cap;
+} event_list;
+
+/* Record of one year: V and the bridge phase at 1 and 5 cm every `dt`, and the Ls of
+ * the drying (LIQUID -> ABSENT or RESIDUE) and wetting (ABSENT or RESIDUE -> LIQUID)
+ * events of the layers holding 1 and 5 cm. */
 typedef struct year_record {
   int n;
   double *v1, *v5;
-  int ne1, ne5, cap1, cap5;
-  double *ev1, *ev5; /* Ls of drying events */
+  signed char *q1, *q5; /* saren_bridge_phase at the samples */
+  event_list dry1, dry5, wet1, wet5;
   double *y_end;     /* state at the end of the run (n_state unknowns) */
   double *tol_end;   /* its integration tolerances (saren_climate_tolerance) */
   int n_state;
@@ -49,10 +56,14 @@ typedef struct year_record {
 } year_record;
 
 void year_record_free(year_record *r);
+/* Allocate n samples (zeroed); returns 0, or 1 when out of memory. */
+int year_record_alloc(year_record *rec, int n);
+/* Fill sample i from the column's current state. */
+void year_record_sample(year_record *rec, int i, const saren_climate *c);
 
-/* Record the drying events of a phase change at Ls ls: the 1 cm (5 cm) layer went
- * from LIQUID (p1, p5) to a dry phase (q1, q5). */
-void climate_record_drying(year_record *rec, int p1, int q1, int p5, int q5, double ls);
+/* Record the switches of a phase change at Ls ls: the 1 cm (5 cm) layer went from
+ * phase p1 (p5) to q1 (q5). */
+void climate_record_switch(year_record *rec, int p1, int q1, int p5, int q5, double ls);
 
 /* Integrate [t0, t0 + span) from state (y, phase) (NULL: the def's initial
  * state), recording every dt. Returns 0 on success; err filled otherwise. */
@@ -65,10 +76,20 @@ double climate_wall_now(void);
 /* Layer holding depth z. */
 int climate_layer_of_depth(const saren_climate *c, double z);
 
-/* Errors of rec against ref: max |V - V_ref| / max V_ref at 1 and 5 cm, max |ΔLs|
- * of the drying events paired within 0.2 deg of Ls (under half a sol), and the
- * events of either run without a partner (switches that happen in one run only). */
-void climate_compare(const year_record *rec, const year_record *ref, double *ev1, double *ev5, double *els,
-                     int *nmismatch);
+/* Errors of rec against ref. V: max |V - V_ref| / max V_ref over all samples, and over
+ * the samples at which the layer is in the same phase in both runs (a sample between
+ * the two runs' times of one switch carries that switch's timing difference, which
+ * the event errors measure: with a jump of V at deliquescence it is the jump's size).
+ * Events pair up within 0.2 deg of Ls (under half a sol); unpaired ones are switches
+ * that happen in one run only. */
+typedef struct climate_errors {
+  double v1, v5;             /* all samples */
+  double v1_same, v5_same;   /* samples where the phases agree */
+  int straddle1, straddle5;  /* samples where they differ */
+  double ls_dry, ls_wet;     /* max |ΔLs| of paired drying / wetting events [deg] */
+  int unmatched;             /* events of either kind and depth without a partner */
+} climate_errors;
+
+climate_errors climate_compare(const year_record *rec, const year_record *ref);
 
 #endif

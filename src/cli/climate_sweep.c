@@ -86,12 +86,13 @@ static int gsl_run(const saren_site *site, const saren_climate_def *def, double 
   gsl_odeiv2_control *con = drv->c;
   gsl_odeiv2_evolve *e = drv->e;
   int ns = (int)floor(span / dt + 1e-9);
-  rec->n = ns;
-  rec->v1 = calloc((size_t)ns, sizeof(double));
-  rec->v5 = calloc((size_t)ns, sizeof(double));
   int j1 = climate_layer_of_depth(c, 0.01), j5 = climate_layer_of_depth(c, 0.05);
   double t = t0, h = 1.0;
   int rc = 0;
+  if (year_record_alloc(rec, ns)) {
+    saren_fail(err, SAREN_ENOMEM, "climate: out of memory for %d samples", ns);
+    rc = 1;
+  }
   long steps = 0;
   double w0 = climate_wall_now(), cpu0 = climate_cpu_now();
   saren_climate_roots(c, t, y, ga);
@@ -119,7 +120,7 @@ static int gsl_run(const saren_site *site, const saren_climate_def *def, double 
         if (saren_climate_apply_roots(c, y, dir, &kind, &layer)) {
           signed char after[256];
           saren_climate_profiles(c, NULL, NULL, NULL, after);
-          climate_record_drying(rec, before[j1], after[j1], before[j5], after[j5], saren_orbit_ls(t));
+          climate_record_switch(rec, before[j1], after[j1], before[j5], after[j5], saren_orbit_ls(t));
           gsl_odeiv2_evolve_reset(e);
           gsl_odeiv2_step_reset(s);
         }
@@ -130,8 +131,7 @@ static int gsl_run(const saren_site *site, const saren_climate_def *def, double 
     }
     if (rc) break;
     saren_climate_put_state(c, t, y);
-    rec->v1[i] = saren_climate_volume_at_depth(c, 0.01);
-    rec->v5[i] = saren_climate_volume_at_depth(c, 0.05);
+    year_record_sample(rec, i, c);
   }
   rec->wall_s = climate_wall_now() - w0;
   rec->cpu_s = climate_cpu_now() - cpu0;
@@ -152,12 +152,11 @@ static int gsl_run(const saren_site *site, const saren_climate_def *def, double 
 
 static void line(const char *method, double rtol, const year_record *r, const year_record *ref, double span,
                  const char *note) {
-  double e1, e5, els;
-  int mm;
-  climate_compare(r, ref, &e1, &e5, &els, &mm);
+  climate_errors e = climate_compare(r, ref);
   double frac = (r->t_reached - (ref->t_reached - span)) / span;
-  printf("%-14s %8.0e %9.3f %9.3f %9ld %10.3g %10.3g %9.3g %5d  %s", method, rtol, r->wall_s, r->cpu_s, r->stats.steps,
-         100 * e1, 100 * e5, els, mm, note ? note : "");
+  printf("%-14s %8.0e %9.3f %9.3f %9ld %10.3g %10.3g %10.3g %10.3g %5d %5d %9.3g %9.3g %5d  %s", method, rtol, r->wall_s,
+         r->cpu_s, r->stats.steps, 100 * e.v1, 100 * e.v5, 100 * e.v1_same, 100 * e.v5_same, e.straddle1, e.straddle5,
+         e.ls_dry, e.ls_wet, e.unmatched, note ? note : "");
   if (frac < 0.999) printf(" (capped: reached %.1f %% of the span; errors count the unreached part as 0; extrapolated cpu s per site year %.3g)", 100 * frac, r->cpu_s / frac * (SAREN_MARS_YEAR_S / span));
   printf("\n");
   fflush(stdout);
@@ -258,10 +257,14 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
     if (ref.v1[i] > vmax1) vmax1 = ref.v1[i];
     if (ref.v5[i] > vmax5) vmax5 = ref.v5[i];
   }
-  printf("reference: %.2f s wall, %.2f s cpu, %ld steps, %d + %d drying events at 1/5 cm, max V %.3g / %.3g m^3 at 1/5 cm, %ld phase switches\n",
-         ref.wall_s, ref.cpu_s, ref.stats.steps, ref.ne1, ref.ne5, vmax1, vmax5, ref.stats.phase_switches);
-  printf("%-14s %8s %9s %9s %9s %10s %10s %9s %5s\n", "method", "rtol", "wall_s", "cpu_s", "steps", "errV1cm_%",
-         "errV5cm_%", "errLs_deg", "unmat");
+  printf("reference: %.2f s wall, %.2f s cpu, %ld steps, %d + %d drying and %d + %d wetting events at 1/5 cm, max V "
+         "%.3g / %.3g m^3 at 1/5 cm, %ld phase switches\n",
+         ref.wall_s, ref.cpu_s, ref.stats.steps, ref.dry1.n, ref.dry5.n, ref.wet1.n, ref.wet5.n, vmax1, vmax5,
+         ref.stats.phase_switches);
+  printf("(errV: all samples; errVs: samples in the reference's phase; strad: samples in another phase, i.e. between "
+         "the two runs' times of a switch)\n");
+  printf("%-14s %8s %9s %9s %9s %10s %10s %10s %10s %5s %5s %9s %9s %5s\n", "method", "rtol", "wall_s", "cpu_s", "steps",
+         "errV1cm_%", "errV5cm_%", "errVs1cm_%", "errVs5cm_%", "strd1", "strd5", "errLsDry", "errLsWet", "unmat");
   static const double rt[] = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
   for (int k = 0; k < 6; k++) {
     year_record r;

@@ -422,9 +422,7 @@ int bench_climate(const cli_args *args) {
     dr.rtol = o.bench_ref_rtol;
     dr.atol = o.bench_ref_rtol * 1e-1;
     if (climate_run_year(&o.site, &dr, t0, y, ph, dt, &ref, &err)) { rc = cli_error(a, err.msg); year_record_free(&rec); goto out; }
-    double e1, e5, els;
-    int mm;
-    climate_compare(&rec, &ref, &e1, &e5, &els, &mm);
+    climate_errors e = climate_compare(&rec, &ref);
     double m1 = 0, m5 = 0, a1 = 0;
     for (int i = 0; i < ref.n; i++) {
       if (ref.v1[i] > m1) m1 = ref.v1[i];
@@ -433,9 +431,14 @@ int bench_climate(const cli_args *args) {
     }
     printf("reference: max V %.3g m^3 at 1 cm, %.3g m^3 at 5 cm; max |V - V_ref| at 1 cm %.3g m^3%s\n", m1, m5, a1,
            m1 < 1e-22 ? " (no bridges at this site: relative errors below are meaningless)" : "");
-    printf("error against rtol %g (%.1f s): V at 1 cm %.3g %%, at 5 cm %.3g %% (of the annual maximum); drying-event Ls %.3g deg "
-           "(%d + %d events in the reference, %d unmatched)\n",
-           dr.rtol, ref.wall_s, 100 * e1, 100 * e5, els, ref.ne1, ref.ne5, mm);
+    /* V jumps at deliquescence: a sample between the two runs' times of a switch carries the
+     * jump whatever the timing difference; those samples are counted, and the switch's timing
+     * is the event error */
+    printf("error against rtol %g (%.1f s): V at 1 cm %.3g %% of the annual maximum (%.3g %% at the samples in the "
+           "reference's phase; %d samples in another), at 5 cm %.3g %% (%.3g %%; %d); drying-event Ls %.3g deg, "
+           "wetting-event Ls %.3g deg (%d + %d drying, %d + %d wetting events in the reference, %d unpaired)\n",
+           dr.rtol, ref.wall_s, 100 * e.v1, 100 * e.v1_same, e.straddle1, 100 * e.v5, 100 * e.v5_same, e.straddle5,
+           e.ls_dry, e.ls_wet, ref.dry1.n, ref.dry5.n, ref.wet1.n, ref.wet5.n, e.unmatched);
     if (m1 > 1e-22) {
       /* a max-norm error can come from one marginal switch (a layer whose RH just reaches DRH
        * wets in one run and not in the other): say how many samples carry it */
