@@ -61,9 +61,16 @@ struct saren_climate {
   SUNLinearSolver LS;
   int need_reinit;
   int cons_off;      /* constraints switched off for one stretch after a constraint failure */
-  int nroots;
+  int nroots;        /* root slots in the full layout (col_roots, saren_climate_apply_roots) */
   int tangent;       /* tangency roots on (def.tangent_roots with equilibrium exchange) */
-  int *rootsfound;
+  int *rootsfound;   /* CVODE's root info in the full layout */
+  /* CVODE sees only the slots that can change in the current phases (a constant slot costs
+   * it a sign test per step and per root evaluation in the library's unoptimised loops):
+   * CVODE's slot k is full slot root_map[k], rebuilt at each re-initialisation */
+  int nroots_cv;
+  int *root_map;
+  int *rootsfound_cv;
+  double *gfull;     /* the full slots of one root evaluation */
   double *ytmp;
   double *ydot;      /* y' for the tangency roots (length n) */
   double *tan_quiet; /* per tangency slot (2N: humidity, then temperature): quiet until this time [s] */

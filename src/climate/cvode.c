@@ -38,9 +38,10 @@ saren_climate_def saren_default_climate_def(void) {
   d.layers = 32;
   d.dz_top = 1e-3;
   d.depth = 1.0;
-  d.rtol = 1e-6;   /* docs/climate-numerics.md: equilibrium exchange, < 1 % error in V at 1 and 5 cm (0.12 %, 0.16 %) */
-  d.atol = 1e-5;   /* = 10 rtol (the sweep's bench.atol_ratio = 10): 2.7e-11 kg m^-3 on the water, ~1e-4 of the pore
-                      vapour; 18 % fewer steps than atol = rtol with bridges, 31 % without, at the same error */
+  d.rtol = 1e-7;   /* docs/climate-numerics.md, "A full year with an active salt": the loosest tolerances tried with
+                      < 1 % error in V at 1 and 5 cm over a year of switches (rtol 1e-6: 1.2 % at Palikir) */
+  d.atol = 1e-6;   /* = 10 rtol (the sweep's bench.atol_ratio = 10): 1e-4 K on T, 2.7e-12 kg m^-3 on the water
+                      (~1e-5 of the pore vapour); fewer steps than atol = rtol at the same error (Table 0) */
   d.max_step = SAREN_MARS_SOL_S / 24.0;
   d.max_steps = 500000;
   d.forcing = SAREN_FORCING_DIURNAL;
@@ -141,12 +142,49 @@ static void root_ydot(saren_climate *c, double t, const double *y) {
 static int g_roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user) {
   saren_climate *c = user;
   const double *yd = N_VGetArrayPointer(y);
-  col_roots(c, t, yd, g);
-  if (c->tangent && col_tangency_near(c, g)) {
+  double *gf = c->gfull;
+  col_roots(c, t, yd, gf);
+  if (c->tangent && col_tangency_near(c, gf)) {
     root_ydot(c, t, yd);
-    col_tangency_roots(c, t, yd, c->ydot, g);
+    col_tangency_roots(c, t, yd, c->ydot, gf);
   }
+  for (int k = 0; k < c->nroots_cv; k++) g[k] = gf[c->root_map[k]];
   return 0;
+}
+
+/* the full slots that can change in the current phases (col_roots: an ABSENT layer's
+ * temperature slot and a FROZEN layer's humidity slot are 1; the tangency slots live
+ * only in ABSENT/LIQUID (humidity) and LIQUID/FROZEN (temperature) layers; the volume
+ * threshold only when set) */
+static int pack_roots(saren_climate *c) {
+  const int N = c->N;
+  int k = 0;
+  for (int j = 0; j < N; j++) {
+    int ph = c->phase[j];
+    if (ph != SAREN_PHASE_FROZEN) c->root_map[k++] = 2 * j;
+    if (ph != SAREN_PHASE_ABSENT) c->root_map[k++] = 2 * j + 1;
+  }
+  if (c->th_on) c->root_map[k++] = 2 * N;
+  if (c->tangent)
+    for (int j = 0; j < N; j++) {
+      int ph = c->phase[j];
+      if (ph == SAREN_PHASE_ABSENT || ph == SAREN_PHASE_LIQUID) c->root_map[k++] = 2 * N + 1 + j;
+      if (ph == SAREN_PHASE_LIQUID || ph == SAREN_PHASE_FROZEN) c->root_map[k++] = 3 * N + 1 + j;
+    }
+  return k;
+}
+
+/* (re)declare CVODE's root slots for the current phases */
+static saren_status root_init(saren_climate *c, saren_error *err) {
+  c->nroots_cv = pack_roots(c);
+  CV_CHECK(CVodeRootInit(c->cv, c->nroots_cv, c->nroots_cv > 0 ? g_roots : NULL));
+  if (c->tangent && c->nroots_cv > 0) {
+    /* the tangency roots count only where they fall through 0 (the extremum that matters) */
+    int *dirs = c->rootsfound_cv; /* scratch until the next CVodeGetRootInfo */
+    for (int k = 0; k < c->nroots_cv; k++) dirs[k] = c->root_map[k] > 2 * c->N ? -1 : 0;
+    CV_CHECK(CVodeSetRootDirection(c->cv, dirs));
+  }
+  return SAREN_OK;
 }
 
 /* ---------------- setup ---------------- */
@@ -223,13 +261,7 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
   CV_CHECK(CVodeSetMaxConvFails(c->cv, 50));
   CV_CHECK(CVodeSetNonlinConvCoef(c->cv, c->def.nonlin_coef));
   if (c->def.max_step > 0) CV_CHECK(CVodeSetMaxStep(c->cv, c->def.max_step));
-  CV_CHECK(CVodeRootInit(c->cv, c->nroots, g_roots));
-  if (c->tangent) {
-    /* the tangency roots count only where they fall through 0 (the extremum that matters) */
-    int *dirs = c->rootsfound; /* scratch until the first CVodeGetRootInfo */
-    for (int k = 0; k < c->nroots; k++) dirs[k] = k > 2 * c->N ? -1 : 0;
-    CV_CHECK(CVodeSetRootDirection(c->cv, dirs));
-  }
+  if (root_init(c, err) != SAREN_OK) return err ? err->status : SAREN_ESOLVER;
   CV_CHECK(CVodeSetNoInactiveRootWarn(c->cv));
   int mu, ml;
   band_widths(c, &mu, &ml);
@@ -327,7 +359,11 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   for (int k = 0; c->tan_quiet && k < 2 * N; k++) c->tan_quiet[k] = -INFINITY;
   c->phase = calloc((size_t)N, 1);
   c->rootsfound = calloc((size_t)c->nroots + 1, sizeof(int));
-  if (!c->zc || !c->dz || !c->h || !c->rdz || !c->rh || !c->y || !c->lay || !c->ytmp || !c->ydot || !c->tan_quiet || !c->phase || !c->rootsfound) {
+  c->rootsfound_cv = calloc((size_t)c->nroots + 1, sizeof(int));
+  c->root_map = calloc((size_t)c->nroots + 1, sizeof(int));
+  c->gfull = calloc((size_t)c->nroots + 1, sizeof(double));
+  if (!c->zc || !c->dz || !c->h || !c->rdz || !c->rh || !c->y || !c->lay || !c->ytmp || !c->ydot || !c->tan_quiet || !c->phase || !c->rootsfound ||
+      !c->rootsfound_cv || !c->root_map || !c->gfull) {
     saren_fail(err, SAREN_ENOMEM, "climate: out of memory");
     saren_climate_destroy(c);
     return NULL;
@@ -390,6 +426,9 @@ void saren_climate_destroy(saren_climate *c) {
   free(c->tan_quiet);
   free(c->phase);
   free(c->rootsfound);
+  free(c->rootsfound_cv);
+  free(c->root_map);
+  free(c->gfull);
   free(c);
 }
 
@@ -482,6 +521,7 @@ static saren_status reinit(saren_climate *c, saren_error *err) {
   /* CVODE's own first step (CVodeSetInitStep with the last step or 0.1-10 s was tried:
    * no gain, docs/climate-numerics.md) */
   CV_CHECK(CVodeReInit(c->cv, c->t, c->yv));
+  if (root_init(c, err) != SAREN_OK) return err ? err->status : SAREN_ESOLVER; /* the phases may have changed */
   c->acc.reinits++;
   c->need_reinit = 0;
   return SAREN_OK;
@@ -546,7 +586,9 @@ saren_status saren_climate_advance_to_event(saren_climate *c, double t_max, doub
       continue;
     }
     if (flag != CV_ROOT_RETURN) return SAREN_OK;
-    CV_CHECK(CVodeGetRootInfo(c->cv, c->rootsfound));
+    CV_CHECK(CVodeGetRootInfo(c->cv, c->rootsfound_cv));
+    memset(c->rootsfound, 0, sizeof(int) * (size_t)c->nroots);
+    for (int k = 0; k < c->nroots_cv; k++) c->rootsfound[c->root_map[k]] = c->rootsfound_cv[k];
     c->acc.root_events++;
     if (c->tangent) col_tangency_quiet(c, tret, c->rootsfound);
     int kind = SAREN_EVENT_NONE, layer = -1;
