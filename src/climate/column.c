@@ -456,10 +456,11 @@ static double humidity_root(const saren_climate *c, int j, int ph, const double 
   double T = s.T, wet, dry;
   thresholds(c, T, &wet, &dry);
   if (ph == SAREN_PHASE_ABSENT && T < SAREN_T_MELT) {
-    /* below 273.15 K p_sat,ice < p_sat,liq (the two fits cross at 273.158 K; test_climate_laws), so RH_liq < RH_ice: where RH_ice is
-     * already ROOT_BOUND_MARGIN below the threshold, the root is returned as RH_ice - DRH
-     * (one exp instead of Murphy-Koop's log, tanh and exp). Same sign as the exact root,
-     * and below -TANGENCY_NEAR like it, so no root or tangency slot sees the difference. */
+    /* below 273.15 K p_sat,ice < p_sat,liq (the two fits cross at 273.158 K;
+     * test_climate_laws), so RH_liq < RH_ice: where RH_ice is already ROOT_BOUND_MARGIN
+     * below the threshold, the root is returned as RH_ice - DRH (one exp instead of
+     * Murphy-Koop's log, tanh and exp). Same sign as the exact root, and below
+     * -TANGENCY_NEAR like it, so no root or tangency slot sees the difference. */
     double bound = s.rho / rho_sat_ice(T) - wet;
     if (bound < -ROOT_BOUND_MARGIN) return fmin(bound, dT);
   }

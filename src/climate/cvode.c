@@ -362,8 +362,8 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   c->rootsfound_cv = calloc((size_t)c->nroots + 1, sizeof(int));
   c->root_map = calloc((size_t)c->nroots + 1, sizeof(int));
   c->gfull = calloc((size_t)c->nroots + 1, sizeof(double));
-  if (!c->zc || !c->dz || !c->h || !c->rdz || !c->rh || !c->y || !c->lay || !c->ytmp || !c->ydot || !c->tan_quiet || !c->phase || !c->rootsfound ||
-      !c->rootsfound_cv || !c->root_map || !c->gfull) {
+  if (!c->zc || !c->dz || !c->h || !c->rdz || !c->rh || !c->y || !c->lay || !c->ytmp || !c->ydot || !c->tan_quiet ||
+      !c->phase || !c->rootsfound || !c->rootsfound_cv || !c->root_map || !c->gfull) {
     saren_fail(err, SAREN_ENOMEM, "climate: out of memory");
     saren_climate_destroy(c);
     return NULL;
