@@ -340,9 +340,12 @@ int bench_climate(const cli_args *args) {
   if (a->help) {
     cli_help(a, "[climate/SITE.ini] [section.key=value ...]",
              "Wall time of one site year (diurnal forcing by default) on one core: one spin-up year, then\n"
-             "bench.runs timed years from the spun-up state (median), and the error in V at 1 and 5 cm and in\n"
-             "the Ls of drying events against a run at bench.ref_rtol. bench.mode=sweep runs the study of\n"
-             "docs/climate-numerics.md. Default site: climate/palikir.ini. Last line: site_year_wall_s=<median>.",
+             "bench.runs timed years from the spun-up state (median), each followed by the same year on the\n"
+             "SUNDIALS library's kernels (bench.baseline), and the error in V at 1 and 5 cm (over all samples\n"
+             "and over those in the reference's phase) and in the Ls of drying and wetting events against a\n"
+             "run at bench.ref_rtol. Palikir's own salt never deliquesces; for a year of switches add\n"
+             "salt.drh1=0.17 salt.drh2=0.17 salt.erh=0.08 salt.eutectic=198. bench.mode=sweep runs the study\n"
+             "of docs/climate-numerics.md. Default site: climate/palikir.ini. Last line: site_year_wall_s=<median>.",
              keys, nk);
     return 0;
   }
