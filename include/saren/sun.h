@@ -44,6 +44,8 @@ typedef struct saren_sun {
   double albedo, emissivity;
   int tau_scaling;
   double tau_ref;
+  int no_azimuth;           /* 1: saren_sun_flux leaves azimuth NaN (one atan2 less per call; the
+                               column's forcing, which does not use it); 0 after saren_sun_init */
 } saren_sun;
 
 /* Fluxes at one instant [W m^-2], per unit area of the receiving surface. */

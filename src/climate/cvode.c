@@ -120,10 +120,10 @@ static int set_constraint_mask(saren_climate *c);
 static int f_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   saren_climate *c = user;
   col_rhs(c, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-  double *d = N_VGetArrayPointer(ydot);
-  for (int i = 0; i < c->n; i++)
-    if (!isfinite(d[i])) return 1; /* recoverable: CVODE retries with a smaller step */
-  return 0;
+  const double *d = N_VGetArrayPointer(ydot);
+  double nan_if_any = 0.0; /* x * 0 is NaN exactly when x is not finite */
+  for (int i = 0; i < c->n; i++) nan_if_any += d[i] * 0.0;
+  return nan_if_any == 0.0 ? 0 : 1; /* 1: recoverable, CVODE retries with a smaller step */
 }
 
 /* y'(t) for the tangency roots: CVODE's interpolant within its last step (the root

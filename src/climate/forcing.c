@@ -82,6 +82,7 @@ saren_climate *saren_climate_create(const saren_site *site, const saren_climate_
   f->one_minus_a = 1.0 - site->albedo;
   f->eps = site->emissivity;
   if (saren_sun_init(&f->sun, site, err) != SAREN_OK) { site_forcing_free(f); return NULL; }
+  f->sun.no_azimuth = 1; /* the column reads the fluxes only */
 
   /* sol-mean table (also gives the initial temperature) */
   f->nt = (int)ceil(SAREN_MARS_YEAR_SOLS * SOLMEAN_PER_SOL);

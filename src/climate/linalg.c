@@ -49,7 +49,11 @@ static void v_linearsum(double a, N_Vector x, double b, N_Vector y, N_Vector z) 
   const double *xd = DAT(x), *yd = DAT(y);
   double *zd = DAT(z);
   int unit = (a == 1.0 || a == -1.0 || b == 1.0 || b == -1.0);
-  if (!unit && a == b) {
+  if (a == 1.0 && b == 1.0) { /* CVODE's predictor; 1·x + 1·y is x + y exactly */
+    for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] + yd[i];
+  } else if (a == 1.0 && b == -1.0) {
+    for (sunindextype i = 0; i < n; i++) zd[i] = xd[i] - yd[i];
+  } else if (!unit && a == b) {
     for (sunindextype i = 0; i < n; i++) zd[i] = a * (xd[i] + yd[i]);
   } else if (!unit && a == -b) {
     for (sunindextype i = 0; i < n; i++) zd[i] = a * (xd[i] - yd[i]);

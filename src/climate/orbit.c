@@ -44,16 +44,26 @@ static double wrap_2pi(double x) {
   return y;
 }
 
-/* Eccentric anomaly from mean anomaly (rad), Newton on E − e sin E − M = 0. */
-static double kepler_E(double M) {
+/* Eccentric anomaly from mean anomaly (rad), Newton on E − e sin E − M = 0;
+ * sin E and cos E of the result in *se, *ce (from the last iterate: the final
+ * correction d < 1e-14 moves them by d·cos, d·sin, to O(d²) ~ 1e-28). */
+static double kepler_E(double M, double *se, double *ce) {
   const double e = SAREN_MARS_ECC;
-  double E = M + e * sin(M);
+  double E = M + e * sin(M), s = 0, c = 1;
   for (int it = 0; it < 20; it++) {
-    double f = E - e * sin(E) - M;
-    double d = f / (1.0 - e * cos(E));
+    s = sin(E);
+    c = cos(E);
+    double d = (E - e * s - M) / (1.0 - e * c);
     E -= d;
-    if (fabs(d) < 1e-14) break;
+    if (fabs(d) < 1e-14) {
+      double s0 = s;
+      s = s0 - c * d;
+      c += s0 * d;
+      break;
+    }
   }
+  *se = s;
+  *ce = c;
   return E;
 }
 
@@ -81,7 +91,8 @@ static double mean_anomaly(double t) {
 /* true anomaly ν from E: tan ν = √(1−e²) sin E / (cos E − e); cos E in *cos_e */
 static double true_anomaly(double t, double *cos_e) {
   const double e = SAREN_MARS_ECC;
-  double E = kepler_E(mean_anomaly(t)), sE = sin(E), cE = cos(E);
+  double sE, cE;
+  (void)kepler_E(mean_anomaly(t), &sE, &cE);
   *cos_e = cE;
   return atan2(sqrt(1.0 - e * e) * sE, cE - e);
 }

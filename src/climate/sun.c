@@ -52,6 +52,7 @@ saren_status saren_sun_init(saren_sun *sun, const saren_site *site, saren_error 
   sun->emissivity = site->emissivity;
   sun->tau_scaling = site->tau_scaling;
   sun->tau_ref = site->tau_ref;
+  sun->no_azimuth = 0;
   return SAREN_OK;
 }
 
@@ -132,6 +133,10 @@ static void flux_at(const saren_sun *sun, double s_toa, double sin_d, double cos
   q->hour_angle = h;
   q->sin_elev = sU;
   q->cos_i = cos_i;
+  if (sun->no_azimuth) {
+    q->azimuth = NAN;
+    return;
+  }
   double A = atan2(sE, sN);
   q->azimuth = A < 0 ? A + 2.0 * M_PI : A;
 }
