@@ -46,9 +46,10 @@ typedef enum saren_climate_solver {
 } saren_climate_solver;
 
 /* Whose vector, band-matrix and band-LU kernels CVODE runs on (the same
- * arithmetic either way: docs/climate-numerics.md, "Speed"). */
+ * arithmetic either way but for the band solve's last bits:
+ * docs/climate-numerics.md, "Kernels"). */
 typedef enum saren_climate_linalg {
-  SAREN_LINALG_SAREN = 0,   /* src/climate/linalg.c, built with this project's -O2 (default) */
+  SAREN_LINALG_SAREN = 0,   /* src/climate/linalg.c, built with -O3 (default) */
   SAREN_LINALG_SUNDIALS = 1 /* the library's own (Debian's libsundials 6.4.1 is built unoptimised) */
 } saren_climate_linalg;
 

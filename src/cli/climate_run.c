@@ -212,29 +212,33 @@ static double pair_events(const event_list *a, const event_list *b, int *unpaire
   return worst;
 }
 
-/* V errors at one depth: all samples, samples in the same phase, straddling samples */
+/* V errors at one depth: the reference's maximum, all samples, samples in the same phase,
+ * straddling samples, samples off by more than 1 % of the maximum */
 static void v_errors(const double *v, const double *vr, const signed char *q, const signed char *qr, int n,
-                     double *all, double *same, int *straddle) {
+                     double *vmax_out, double *all, double *same, int *straddle, int *off) {
   double vmax = 0, e = 0, es = 0;
-  int ns = 0;
+  int ns = 0, no = 0;
   for (int i = 0; i < n; i++) vmax = fmax(vmax, vr[i]);
   for (int i = 0; i < n; i++) {
     double d = fabs(v[i] - vr[i]);
     e = fmax(e, d);
     if (q[i] == qr[i]) es = fmax(es, d);
     else ns++;
+    if (vmax > 0 && d > 0.01 * vmax) no++;
   }
+  *vmax_out = vmax;
   *all = vmax > 0 ? e / vmax : e;
   *same = vmax > 0 ? es / vmax : es;
   *straddle = ns;
+  *off = no;
 }
 
 climate_errors climate_compare(const year_record *rec, const year_record *ref) {
   climate_errors r;
   memset(&r, 0, sizeof r);
   int n = rec->n < ref->n ? rec->n : ref->n;
-  v_errors(rec->v1, ref->v1, rec->q1, ref->q1, n, &r.v1, &r.v1_same, &r.straddle1);
-  v_errors(rec->v5, ref->v5, rec->q5, ref->q5, n, &r.v5, &r.v5_same, &r.straddle5);
+  v_errors(rec->v1, ref->v1, rec->q1, ref->q1, n, &r.vmax1, &r.v1, &r.v1_same, &r.straddle1, &r.off1);
+  v_errors(rec->v5, ref->v5, rec->q5, ref->q5, n, &r.vmax5, &r.v5, &r.v5_same, &r.straddle5, &r.off5);
   r.ls_dry = fmax(pair_events(&rec->dry1, &ref->dry1, &r.unmatched), pair_events(&rec->dry5, &ref->dry5, &r.unmatched));
   r.ls_wet = fmax(pair_events(&rec->wet1, &ref->wet1, &r.unmatched), pair_events(&rec->wet5, &ref->wet5, &r.unmatched));
   return r;

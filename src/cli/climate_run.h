@@ -83,7 +83,9 @@ int climate_layer_of_depth(const saren_climate *c, double z);
  * Events pair up within 0.2 deg of Ls (under half a sol); unpaired ones are switches
  * that happen in one run only. */
 typedef struct climate_errors {
+  double vmax1, vmax5;       /* the reference's largest V [m^3] (the errors' unit when > 0) */
   double v1, v5;             /* all samples */
+  int off1, off5;            /* samples off by more than 1 % of that maximum */
   double v1_same, v5_same;   /* samples where the phases agree */
   int straddle1, straddle5;  /* samples where they differ */
   double ls_dry, ls_wet;     /* max |ΔLs| of paired drying / wetting events [deg] */

@@ -366,6 +366,7 @@ int bench_climate(const cli_args *args) {
   year_record ref;
   memset(&ref, 0, sizeof ref);
   double *walls = calloc((size_t)o.bench_runs, sizeof(double)), *cpus = calloc((size_t)o.bench_runs, sizeof(double));
+  double *bwalls = calloc((size_t)o.bench_runs, sizeof(double)); /* the baseline's */
   if (climate_spun_state(&o.site, &o.def, &y, &ph, &n, &err)) { rc = cli_error(a, err.msg); goto out; }
   const double t0 = SAREN_MARS_YEAR_S, dt = o.output_interval;
   year_record rec;
@@ -377,11 +378,11 @@ int bench_climate(const cli_args *args) {
   int base = o.bench_baseline && o.def.linalg != SAREN_LINALG_SUNDIALS && o.def.solver == SAREN_SOLVER_BAND;
   year_record brec;
   memset(&brec, 0, sizeof brec);
-  double *bwalls = calloc((size_t)o.bench_runs, sizeof(double)), maxdiff = 0.0, vmax = 0.0, vdiff = 0.0;
+  double maxdiff = 0.0, vmax = 0.0, vdiff = 0.0;
   long bsteps = -1;
   for (int k = 0; k < o.bench_runs; k++) {
     year_record_free(&rec);
-    if (climate_run_year(&o.site, &o.def, t0, y, ph, dt, &rec, &err)) { rc = cli_error(a, err.msg); free(bwalls); goto out; }
+    if (climate_run_year(&o.site, &o.def, t0, y, ph, dt, &rec, &err)) { rc = cli_error(a, err.msg); goto out; }
     walls[k] = rec.wall_s;
     cpus[k] = rec.cpu_s;
     printf("run %d: %.3f s wall, %.3f s cpu, %ld steps, %ld RHS, %ld Jacobian-RHS, %ld Jacobians, %ld error-test fails, %ld nonlinear fails, %ld phase switches\n",
@@ -390,15 +391,14 @@ int bench_climate(const cli_args *args) {
     fflush(stdout);
     if (!base) continue;
     year_record_free(&brec);
-    if (climate_run_year(&o.site, &db, t0, y, ph, dt, &brec, &err)) { rc = cli_error(a, err.msg); free(bwalls); goto out; }
+    if (climate_run_year(&o.site, &db, t0, y, ph, dt, &brec, &err)) { rc = cli_error(a, err.msg); goto out; }
     bwalls[k] = brec.wall_s;
     bsteps = brec.stats.steps;
     for (int i = 0; i < rec.n_state && i < brec.n_state; i++)
       if (rec.tol_end && rec.tol_end[i] > 0) maxdiff = fmax(maxdiff, fabs(rec.y_end[i] - brec.y_end[i]) / rec.tol_end[i]);
-    for (int i = 0; i < rec.n && i < brec.n; i++) {
-      vmax = fmax(vmax, fmax(brec.v1[i], brec.v5[i]));
-      vdiff = fmax(vdiff, fmax(fabs(rec.v1[i] - brec.v1[i]), fabs(rec.v5[i] - brec.v5[i])));
-    }
+    climate_errors be = climate_compare(&rec, &brec);
+    vmax = fmax(vmax, fmax(be.vmax1, be.vmax5));
+    vdiff = fmax(vdiff, fmax(be.vmax1 > 0 ? be.v1 * be.vmax1 : be.v1, be.vmax5 > 0 ? be.v5 * be.vmax5 : be.v5));
     printf("baseline %d (run.linalg=sundials): %.3f s wall, %.3f s cpu, %ld steps\n", k + 1, brec.wall_s, brec.cpu_s,
            brec.stats.steps);
     fflush(stdout);
@@ -419,19 +419,13 @@ int bench_climate(const cli_args *args) {
            bmed, bmed / med, bsteps, rec.stats.steps, maxdiff, vdiff, vmax > 0 ? vdiff / vmax : 0.0,
            maxdiff == 0.0 && vdiff == 0.0 && bsteps == rec.stats.steps ? "identical" : agree ? "agree" : "DISAGREE");
   }
-  free(bwalls);
   if (o.bench_check) {
     saren_climate_def dr = o.def;
     dr.rtol = o.bench_ref_rtol;
     dr.atol = o.bench_ref_rtol * 1e-1;
     if (climate_run_year(&o.site, &dr, t0, y, ph, dt, &ref, &err)) { rc = cli_error(a, err.msg); year_record_free(&rec); goto out; }
     climate_errors e = climate_compare(&rec, &ref);
-    double m1 = 0, m5 = 0, a1 = 0;
-    for (int i = 0; i < ref.n; i++) {
-      if (ref.v1[i] > m1) m1 = ref.v1[i];
-      if (ref.v5[i] > m5) m5 = ref.v5[i];
-      if (fabs(rec.v1[i] - ref.v1[i]) > a1) a1 = fabs(rec.v1[i] - ref.v1[i]);
-    }
+    double m1 = e.vmax1, m5 = e.vmax5, a1 = m1 > 0 ? e.v1 * m1 : e.v1;
     printf("reference: max V %.3g m^3 at 1 cm, %.3g m^3 at 5 cm; max |V - V_ref| at 1 cm %.3g m^3%s\n", m1, m5, a1,
            m1 < 1e-22 ? " (no bridges at this site: relative errors below are meaningless)" : "");
     /* V jumps at deliquescence: a sample between the two runs' times of a switch carries the
@@ -442,16 +436,8 @@ int bench_climate(const cli_args *args) {
            "wetting-event Ls %.3g deg (%d + %d drying, %d + %d wetting events in the reference, %d unpaired)\n",
            dr.rtol, ref.wall_s, 100 * e.v1, 100 * e.v1_same, e.straddle1, 100 * e.v5, 100 * e.v5_same, e.straddle5,
            e.ls_dry, e.ls_wet, ref.dry1.n, ref.dry5.n, ref.wet1.n, ref.wet5.n, e.unmatched);
-    if (m1 > 1e-22) {
-      /* a max-norm error can come from one marginal switch (a layer whose RH just reaches DRH
-       * wets in one run and not in the other): say how many samples carry it */
-      int b1 = 0, b5 = 0;
-      for (int i = 0; i < ref.n && i < rec.n; i++) {
-        if (fabs(rec.v1[i] - ref.v1[i]) > 0.01 * m1) b1++;
-        if (m5 > 0 && fabs(rec.v5[i] - ref.v5[i]) > 0.01 * m5) b5++;
-      }
-      printf("samples off by more than 1 %% of the maximum: %d at 1 cm, %d at 5 cm, of %d\n", b1, b5, ref.n);
-    }
+    if (m1 > 1e-22) /* a max-norm error can come from one marginal switch: say how many samples carry it */
+      printf("samples off by more than 1 %% of the maximum: %d at 1 cm, %d at 5 cm, of %d\n", e.off1, e.off5, ref.n);
   }
   year_record_free(&rec);
   printf("site_year_wall_s=%.4f\n", med);
@@ -459,6 +445,7 @@ out:
   year_record_free(&ref);
   free(walls);
   free(cpus);
+  free(bwalls);
   free(y);
   free(ph);
   saren_site_free(&o.site);

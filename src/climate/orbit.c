@@ -44,10 +44,10 @@ static double wrap_2pi(double x) {
   return y;
 }
 
-/* Eccentric anomaly from mean anomaly (rad), Newton on E − e sin E − M = 0;
- * sin E and cos E of the result in *se, *ce (from the last iterate: the final
- * correction d < 1e-14 moves them by d·cos, d·sin, to O(d²) ~ 1e-28). */
-static double kepler_E(double M, double *se, double *ce) {
+/* sin E and cos E of the eccentric anomaly at mean anomaly M (rad), Newton on
+ * E − e sin E − M = 0, from the last iterate: the final correction d < 1e-14
+ * moves them by d·cos, d·sin, to O(d²) ~ 1e-28. */
+static void kepler_sincos(double M, double *se, double *ce) {
   const double e = SAREN_MARS_ECC;
   double E = M + e * sin(M), s = 0, c = 1;
   for (int it = 0; it < 20; it++) {
@@ -64,7 +64,6 @@ static double kepler_E(double M, double *se, double *ce) {
   }
   *se = s;
   *ce = c;
-  return E;
 }
 
 static double E_from_true(double nu) {
@@ -88,32 +87,30 @@ static double mean_anomaly(double t) {
   return wrap_2pi(mean_anomaly_at_ls0() + 2.0 * M_PI * (t / SAREN_MARS_YEAR_S));
 }
 
-/* true anomaly ν from E: tan ν = √(1−e²) sin E / (cos E − e); cos E in *cos_e */
-static double true_anomaly(double t, double *cos_e) {
-  const double e = SAREN_MARS_ECC;
-  double sE, cE;
-  (void)kepler_E(mean_anomaly(t), &sE, &cE);
-  *cos_e = cE;
-  return atan2(sqrt(1.0 - e * e) * sE, cE - e);
-}
-
 double saren_orbit_ls(double t) {
-  double cE;
-  return wrap360(true_anomaly(t, &cE) / DEG + SAREN_MARS_LS_PERIHELION_DEG);
+  double ls, r, sd;
+  saren_orbit_state(t, &ls, &r, &sd);
+  return ls;
 }
 
 double saren_orbit_r_au(double t) {
-  double cE;
-  (void)true_anomaly(t, &cE);
-  return SAREN_MARS_A_AU * (1.0 - SAREN_MARS_ECC * cE);
+  double ls, r, sd;
+  saren_orbit_state(t, &ls, &r, &sd);
+  return r;
 }
 
+/* sin δ = sin ε · sin Ls */
+static double sin_declination(double ls_deg) { return sin(SAREN_MARS_OBLIQUITY_DEG * DEG) * sin(ls_deg * DEG); }
+
 void saren_orbit_state(double t, double *ls_deg, double *r_au, double *sin_decl) {
-  double cE, nu = true_anomaly(t, &cE);
-  double ls = nu / DEG + SAREN_MARS_LS_PERIHELION_DEG;
+  const double e = SAREN_MARS_ECC;
+  double sE, cE;
+  kepler_sincos(mean_anomaly(t), &sE, &cE);
+  /* true anomaly ν: tan ν = √(1−e²) sin E / (cos E − e) */
+  double ls = atan2(sqrt(1.0 - e * e) * sE, cE - e) / DEG + SAREN_MARS_LS_PERIHELION_DEG;
   *ls_deg = wrap360(ls);
-  *r_au = SAREN_MARS_A_AU * (1.0 - SAREN_MARS_ECC * cE);
-  *sin_decl = sin(SAREN_MARS_OBLIQUITY_DEG * DEG) * sin(ls * DEG);
+  *r_au = SAREN_MARS_A_AU * (1.0 - e * cE);
+  *sin_decl = sin_declination(ls);
 }
 
 double saren_orbit_time_of_ls(double ls_deg) {
@@ -126,9 +123,7 @@ double saren_orbit_time_of_ls(double ls_deg) {
   return t;
 }
 
-double saren_solar_declination(double ls_deg) {
-  return asin(sin(SAREN_MARS_OBLIQUITY_DEG * DEG) * sin(ls_deg * DEG));
-}
+double saren_solar_declination(double ls_deg) { return asin(sin_declination(ls_deg)); }
 
 /* ---------------------------------------------------------------- calendar */
 
