@@ -218,7 +218,7 @@ static int summary_init(summary *sm, int years, double t0) {
 }
 
 static void liquid_free(struct liquid_sols *l);
-static saren_status liquid_io(struct liquid_sols *l, saren_climate *c, const saren_state_io *io, saren_error *err);
+static saren_status liquid_io(struct liquid_sols *l, const saren_state_io *io, saren_error *err);
 static void summary_free(summary *sm) {
   for (int k = 0; k < NSLOT; k++) free(sm->cls[k]);
   free(sm->ls_sol);
@@ -315,7 +315,7 @@ static int checkpoint(cli_ckpt *k, saren_climate *c, climate_progress *p, summar
   saren_status st = cli_climate_save(c, &io, err);
   if (!st) st = progress_io(p, &io, err);
   if (!st && p->stage == 1) st = summary_io(sm, &io, err);
-  if (!st && p->stage == 1) st = liquid_io(sm->liq, c, &io, err);
+  if (!st && p->stage == 1) st = liquid_io(sm->liq, &io, err);
   if (!st && p->stage == 1) st = ice_balance_io(sm->bal, &io, err);
   if (!st) st = cli_ckpt_commit(k, err);
   if (st) return 1;
@@ -440,19 +440,15 @@ static void liquid_free(liquid_sols *l) {
   free(l);
 }
 
-/* Restart files: the sols closed so far, the open sol's start and the column's running
- * liquid time (so a resumed run sums exactly as the run in one). */
-static saren_status liquid_io(liquid_sols *l, saren_climate *c, const saren_state_io *io, saren_error *err) {
+/* Restart files: the sols closed so far and the open sol's start (the column's running
+ * liquid time is the column's, cli_climate_save), so a resumed run sums exactly as the run in one. */
+static saren_status liquid_io(liquid_sols *l, const saren_state_io *io, saren_error *err) {
   double isol = l->isol;
   saren_status st = io->f64(io->user, "liquid_sol", 1, &isol, err);
   if (!st) st = io->f64(io->user, "liquid_hours", (size_t)l->nsol * (size_t)l->N, l->hours, err);
   if (!st) st = io->f64(io->user, "liquid_sol_start", (size_t)l->N, l->last, err);
-  if (!st && !io->loading) saren_climate_liquid_seconds(c, l->now);
-  if (!st) st = io->f64(io->user, "liquid_seconds", (size_t)l->N, l->now, err);
-  if (st || !io->loading) return st;
-  l->isol = (int)isol;
-  saren_climate_set_liquid_seconds(c, l->now);
-  return SAREN_OK;
+  if (!st && io->loading) l->isol = (int)isol;
+  return st;
 }
 
 /* close the current sol at the column's present time */
@@ -569,7 +565,7 @@ static saren_climate *climate_start(const climate_opts *o, cli_ckpt *k, climate_
                                 !(sm->bal = ice_balance_new(c))))
     st = saren_fail(err, SAREN_ENOMEM, "out of memory");
   if (!st && p->stage == 1) st = summary_io(sm, &io, err);
-  if (!st && p->stage == 1) st = liquid_io(sm->liq, c, &io, err);
+  if (!st && p->stage == 1) st = liquid_io(sm->liq, &io, err);
   if (!st && p->stage == 1) st = ice_balance_io(sm->bal, &io, err);
   cli_ckpt_loaded(k);
   if (st) { saren_climate_destroy(c); return NULL; }

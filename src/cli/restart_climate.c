@@ -132,13 +132,18 @@ saren_status cli_climate_save(const saren_climate *c, const saren_state_io *io, 
   saren_climate_stats s = saren_climate_get_stats(c);
   stats_pack(&s, stats);
   signed char *ph = malloc((size_t)N + 1);
-  if (!ph) return saren_fail(err, SAREN_ENOMEM, "restart: out of memory");
+  double *liq = malloc(sizeof(double) * (size_t)N + 1);
+  if (!ph || !liq) { free(ph); free(liq); return saren_fail(err, SAREN_ENOMEM, "restart: out of memory"); }
   saren_climate_profiles(c, NULL, NULL, NULL, ph);
+  saren_climate_liquid_seconds(c, liq);
   saren_status st = io->f64(io->user, "climate_time", 1, &t, err);
   if (!st) st = io->f64(io->user, "climate_state", (size_t)n, (double *)saren_climate_state(c), err);
   if (!st) st = io->u8(io->user, "climate_phase", (size_t)N, (unsigned char *)ph, err);
   if (!st) st = io->f64(io->user, "climate_stats", STATS_N, stats, err);
+  /* the running liquid time: in the spin-up too, as liquid_hours are differences of it */
+  if (!st) st = io->f64(io->user, "climate_liquid_seconds", (size_t)N, liq, err);
   free(ph);
+  free(liq);
   return st;
 }
 
@@ -151,14 +156,17 @@ saren_climate *cli_climate_load(const saren_site *site, const saren_climate_def 
   saren_climate *c = saren_climate_create(site, &d, err);
   if (!c) return NULL;
   const int n = saren_climate_state_length(c), N = saren_climate_layers(c);
-  double *y = malloc(sizeof(double) * (size_t)n + 1);
+  double *y = malloc(sizeof(double) * (size_t)n + 1), *liq = malloc(sizeof(double) * (size_t)N + 1);
   signed char *ph = malloc((size_t)N + 1);
-  saren_status st = y && ph ? SAREN_OK : saren_fail(err, SAREN_ENOMEM, "restart: out of memory");
+  saren_status st = y && ph && liq ? SAREN_OK : saren_fail(err, SAREN_ENOMEM, "restart: out of memory");
   if (!st) st = io->f64(io->user, "climate_state", (size_t)n, y, err);
   if (!st) st = io->u8(io->user, "climate_phase", (size_t)N, (unsigned char *)ph, err);
   if (!st) st = io->f64(io->user, "climate_stats", STATS_N, stats, err);
+  if (!st) st = io->f64(io->user, "climate_liquid_seconds", (size_t)N, liq, err);
   if (!st) st = saren_climate_set_state(c, y, ph, err);
+  if (!st) saren_climate_set_liquid_seconds(c, liq);
   free(y);
+  free(liq);
   free(ph);
   if (st) { saren_climate_destroy(c); return NULL; }
   saren_climate_stats s;

@@ -1082,6 +1082,7 @@ void col_state_changed(saren_climate *c) {
   col_frost_phases(c, c->t, c->y);     /* the frost state follows from the new state */
   c->disc_t = c->disc_end = -INFINITY; /* the jumps ahead are searched again from t */
   for (int k = 0; c->tan_quiet && k < 2 * c->N; k++) c->tan_quiet[k] = -INFINITY; /* t may have gone back */
+  c->empty_n = 0;                      /* a run of empty root returns starts again (restart files) */
   c->need_reinit = 1;
 }
 

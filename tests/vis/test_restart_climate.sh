@@ -63,6 +63,16 @@ if term ta 1.5 $clim && wait_for=restart_records.nc term tb 5 $clim run.restart=
   diff <(grep -v "wrote\|restart state\|warning" "$d/c.log") <(grep -v "wrote\|restart state\|warning" "$d/tc.log") > /dev/null &&
     ok "the same report (ranges, Ls windows, solver counters)" || bad "the report differs"
 fi
+# a stop in the spin-up, where the column has run up liquid time (liquid_hours are differences
+# of it): checkpoints every 300 sols, SIGTERM after the first (sol 300) stops at sol 600, before
+# the output year starts at sol 669; resumed to the end it equals the run in one
+sp="${clim/run.restart_every=20/run.restart_every=300}"
+"$saren" $sp run.output="$d/u.nc" > "$d/u.log" 2>&1 || bad "climate with 300-sol checkpoints failed: $(tail -1 "$d/u.log")"
+if term ua 5 $sp && grep -q "spin-up" "$d/ua.err1"; then
+  "$saren" $sp run.restart="$d/ua.restart.nc" run.output="$d/ub.nc" > "$d/ub.log" 2>&1 || bad "resume failed: $(tail -1 "$d/ub.log")"
+  [ "$(sig "$d/ub.nc")" = "$(sig "$d/u.nc")" ] && ok "climate stopped in the spin-up and resumed: bit-identical" ||
+    bad "climate stopped in the spin-up and resumed differs"
+else bad "the SIGTERM after the first 300-sol checkpoint did not stop the spin-up: $(cat "$d/ua.err")"; fi
 # the checkpoints are part of the numerics: without them the run differs in the last bits only
 "$saren" ${clim/run.restart_every=20/} run.output="$d/n.nc" > "$d/n.log" 2>&1
 ncdump -v bridge_volume "$d/n.nc" > /dev/null && ok "a run without checkpoints runs ($(grep -o '[0-9]* steps' "$d/n.log" | head -1) against $(grep -o '[0-9]* steps' "$d/c.log" | head -1))"
