@@ -15,7 +15,8 @@ import sys
 import numpy as np
 import netCDF4
 
-VARIANTS = ["ref", "no_adsorption", "no_co2_frost", "kinetic_ice", "shallow_30cm", "sol_mean"]
+VARIANTS = ["ref", "no_adsorption", "no_co2_frost", "kinetic_ice", "shallow_30cm", "sol_mean", "rtol_1e-6", "rtol_1e-5",
+            "rtol_1e-4", "grid_48", "grid_24"]
 DEPTH = 0.03
 THRESHOLDS = [1e-19, 1e-18]
 

@@ -22,8 +22,13 @@ declare -A variant=(
   [kinetic_ice]="ice.exchange=kinetic"
   [shallow_30cm]="run.depth=0.3 run.layers=24"
   [sol_mean]="run.forcing=sol-mean"
+  [rtol_1e-6]="run.rtol=1e-6"
+  [rtol_1e-5]="run.rtol=1e-5"
+  [rtol_1e-4]="run.rtol=1e-4"
+  [grid_48]="run.layers=48 run.dz_top=5e-4"
+  [grid_24]="run.layers=24 run.dz_top=2e-3"
 )
-for v in ref no_adsorption no_co2_frost kinetic_ice shallow_30cm sol_mean; do
+for v in ref no_adsorption no_co2_frost kinetic_ice shallow_30cm sol_mean rtol_1e-6 rtol_1e-5 rtol_1e-4 grid_48 grid_24; do
   f="$out/phase_$v.nc"
   [ -s "$f" ] && continue
   echo "phase_cost: $v" >&2

@@ -17,3 +17,6 @@ saren_test(test_climate_switch_tol test_climate_switch_tol.c)
 add_executable(bench_phoenix_ads bench_phoenix_ads.c)
 target_link_libraries(bench_phoenix_ads PRIVATE saren)
 target_include_directories(bench_phoenix_ads PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# CVODE's work per sol with each phase combination (docs/regolith-water.md): built, not run by ctest
+add_executable(bench_phase_steps bench_phase_steps.c)
+target_link_libraries(bench_phase_steps PRIVATE saren)
