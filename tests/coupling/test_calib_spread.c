@@ -12,7 +12,8 @@
 #include "check.h"
 #include "saren/slope.h"
 
-#define TABLE "runs/calibration/mars_250um_mur0.1.nc"
+#define TABLE "runs/calibration/mars_250um_mur0.1.nc"            /* the seasons' (5 seeds) */
+#define TABLE10 "runs/calibration/mars_250um_mur0.1_seeds10.nc"  /* the ensembles' (10 seeds) */
 
 static int nondecreasing(const double *y, int n) {
   for (int i = 1; i < n; i++)
@@ -54,13 +55,13 @@ static void isotonic_cases(void) {
 }
 
 /* the reader's mean and sd against a hand computation from theta_c_run / theta_r_run */
-static void seeds_by_hand(const saren_calib *c) {
+static void seeds_by_hand(const saren_calib *c, const char *path) {
   int ncid, dimv, dimr;
   size_t nv = 0, ns = 0;
-  CHECK(nc_open(TABLE, NC_NOWRITE, &ncid) == NC_NOERR && nc_inq_dimid(ncid, "volume", &dimv) == NC_NOERR &&
+  CHECK(nc_open(path, NC_NOWRITE, &ncid) == NC_NOERR && nc_inq_dimid(ncid, "volume", &dimv) == NC_NOERR &&
             nc_inq_dimid(ncid, "run", &dimr) == NC_NOERR && nc_inq_dimlen(ncid, dimv, &nv) == NC_NOERR &&
             nc_inq_dimlen(ncid, dimr, &ns) == NC_NOERR,
-        "%s opened by hand: %zu volumes x %zu runs", TABLE, nv, ns);
+        "%s opened by hand: %zu volumes x %zu runs", path, nv, ns);
   double *tc = get2d(ncid, "theta_c_run", nv * ns), *ok = get2d(ncid, "valid_run", nv * ns);
   double *tr = get2d(ncid, "theta_r_run", nv * ns), *conf = get2d(ncid, "confined_run", nv * ns);
   double *tp = get2d(ncid, "theta_r_repose_run", nv * ns), *okp = get2d(ncid, "valid_repose_run", nv * ns);
@@ -178,7 +179,20 @@ int main(void) {
   char warn[600];
   CHECK(c.nseeds == 4 && saren_calib_seed_warning(&c, warn, sizeof warn) && strstr(warn, "4 seeds"),
         "fewest seeds behind a node: 4 (5 seeds, one confined tilt deposit at 4.6e-19); warned: %s", warn);
-  seeds_by_hand(&c);
+  seeds_by_hand(&c, TABLE);
+  fit_of_table(&c);
+  draws(&c);
+  saren_calib_free(&c);
+
+  /* the 10-seed table: 10 seeds behind every theta_c, 7 behind theta_r at 4.6e-19 (three
+   * confined tilt deposits), the rest as for the 5-seed one */
+  CHECK(saren_calib_read(&c, TABLE10, &err) == SAREN_OK, "%s read (%s)", TABLE10, err.msg);
+  if (err.status) return check_done();
+  int ten = 1;
+  for (int i = 0; i < c.n; i++) ten = ten && c.n_c[i] == 10 && c.n_r[i] == (c.v[i] > 4e-19 && c.v[i] < 5e-19 ? 7 : 10);
+  CHECK(ten && c.nseeds == 7 && saren_calib_seed_warning(&c, warn, sizeof warn) && strstr(warn, "7 seeds"),
+        "10 seeds behind every node but theta_r at 4.6e-19 (7); warned: %s", warn);
+  seeds_by_hand(&c, TABLE10);
   fit_of_table(&c);
   draws(&c);
   saren_calib_free(&c);
