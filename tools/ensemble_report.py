@@ -114,6 +114,30 @@ def wetness(x, keys, vmax, wet0, wet1):
         print("  log10 V_max, Spearman rho: " + ", ".join(f"{keys[i]} {r[i]:+.2f}" for i in order))
 
 
+def closest(obs, onset, stop, fade, npulse, ok):
+    """The member closest to a site's observed windows among those with RSL: the largest
+    of |modelled - observed| / sd over the observed onset, stop and fade (circular Ls
+    differences), the pulse count breaking ties; None when no member has RSL or the
+    site has no date with an uncertainty. Returns (member, distance in sd)."""
+    if not obs:
+        return None
+    best = None
+    for m in np.nonzero(ok)[0]:
+        dist = 0.0
+        for k, v in (("onset", onset), ("stop", stop), ("fade", fade)):
+            if k in obs and obs[k][1] > 0:
+                if not math.isfinite(v[m]):
+                    dist = math.inf
+                    break
+                dist = max(dist, abs((v[m] - obs[k][0] + 180.0) % 360.0 - 180.0) / obs[k][1])
+        if not math.isfinite(dist):
+            continue
+        tie = abs(int(npulse[m]) - obs["pulses"]) if "pulses" in obs else 0
+        if best is None or (dist, tie) < best[1:]:
+            best = (m, dist, tie)
+    return None if best is None else best[:2]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("file")
@@ -146,6 +170,12 @@ def main():
             print("  no observations: prediction only")
         for lab, v in (("onset", onset), ("stop", stop), ("fade", fade)):
             print(f"  {lab:5s}: {describe(v[ok, s])}")
+        c = closest(obs, onset[:, s], stop[:, s], fade[:, s], npulse[:, s], anyr)
+        if c is not None:
+            m = c[0]
+            print(f"  closest member to the observed windows: {m} ({c[1]:.2f} sd at its worst date; onset {onset[m, s]:.1f}, "
+                  f"stop {stop[m, s]:.1f}, fade {fade[m, s]:.1f}, {npulse[m, s]} pulses; "
+                  + ", ".join(f"{k} {x[m, i]:.4g}" for i, k in enumerate(keys)) + ")")
         counts = np.bincount(npulse[ok, s]) if ok.any() else []
         print("  pulse count: " + ", ".join(f"{k}: {c}" for k, c in enumerate(counts) if c))
         s_any = first_order_indices(x[ok], anyr[ok].astype(float))
