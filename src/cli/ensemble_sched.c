@@ -15,6 +15,17 @@
 
 #include "ensemble_cli.h"
 
+/* members already in the journal when this run started: the progress line's rate and
+ * ETA count only the members run here */
+static int progress_base;
+
+/* the run's progress line on stderr (cli_progress: every few seconds off a terminal,
+ * --quiet silences it), started before the first member */
+static void progress_start(const ens_ctx *E) {
+  progress_base = E->ndone;
+  cli_progress("ensemble", 0, E->members - progress_base, "");
+}
+
 static void progress(const ens_ctx *E, int m) {
   const saren_ens_result *r = &E->res[(size_t)m * E->nsites];
   double cpu = 0;
@@ -22,6 +33,10 @@ static void progress(const ens_ctx *E, int m) {
   for (int s = 0; s < E->nsites; s++) { cpu += r[s].cpu; failed += r[s].failed; }
   printf("member %4d done (%d/%d): %.2f s CPU%s\n", m, E->ndone, E->members, cpu, failed ? ", failed at a site" : "");
   fflush(stdout);
+  char extra[64];
+  snprintf(extra, sizeof extra, "(%d/%d members)", E->ndone, E->members);
+  cli_progress("ensemble", E->ndone - progress_base, E->members - progress_base, extra);
+  if (E->ndone == E->members) cli_progress_end();
 }
 
 int ens_run_local(ens_ctx *E, saren_error *err) {
@@ -37,6 +52,7 @@ int ens_run_local(ens_ctx *E, saren_error *err) {
    * checked by its caller. */
   if (threads > 1) gsl_set_error_handler_off();
   printf("saren ensemble: %d members to run (%d already in the journal) on %d threads\n", n, E->ndone, threads);
+  progress_start(E);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int i = 0; i < n; i++) {
     int m = todo[i];
@@ -102,6 +118,7 @@ static int scheduler(ens_ctx *E, int size, saren_error *err) {
   if (!buf) MPI_Abort(MPI_COMM_WORLD, 1);
   printf("saren ensemble: %d members to run (%d already in the journal) on %d worker ranks (rank 0 schedules)\n",
          E->members - E->ndone, E->ndone, size - 1);
+  progress_start(E);
   const struct timespec nap = {0, 1000000}; /* 1 ms: the scheduler polls, it does not spin */
   while (active > 0) {
     int flag = 0;

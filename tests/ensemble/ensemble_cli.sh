@@ -63,6 +63,13 @@ check "units and long_name on onset_ls; inputs recorded" "ncdump -h '$d/one.nc' 
 # now strtok_r, tested alone by test_config_threads.)
 check "two OpenMP threads: runs" "'$saren' ensemble '$d/tiny.ini' ensemble.output='$d/two.nc' ensemble.threads=2 > /dev/null 2>&1"
 check "two OpenMP threads: same data as one process" "same '$d/one.nc' '$d/two.nc'"
+# progress off a terminal: a line per finished member on stderr when the interval is 0
+# (percent, members, rate, ETA), the last at 100 %; --quiet silences them
+check "progress lines on stderr off a terminal, silenced by --quiet" \
+  "SAREN_PROGRESS_INTERVAL=0 '$saren' ensemble '$d/tiny.ini' ensemble.output='$d/pr.nc' ensemble.threads=1 > /dev/null 2> '$d/pr.err' &&
+   [ \$(grep -c '^ensemble .*% (.*/6 members).*ETA' '$d/pr.err') -ge 5 ] && grep -q '^ensemble 100.0% (6/6 members)' '$d/pr.err' &&
+   rm -f '$d/pr.nc'* && SAREN_PROGRESS_INTERVAL=0 '$saren' ensemble --quiet '$d/tiny.ini' ensemble.output='$d/pr.nc' ensemble.threads=1 > /dev/null 2> '$d/prq.err' &&
+   ! grep -q '^ensemble ' '$d/prq.err'"
 # ensemble.member_time_limit: a member over its CPU limit is stopped and recorded as
 # failed with the reason (never dropped); a limit no member reaches changes nothing
 check "time limit 1e-6 s: every member stopped, recorded failed with the reason, none dropped" \
@@ -78,7 +85,7 @@ check "time limit 1e6 s (not reached): same data as no limit" \
 # the 5-seed table is warned about in one line and in the attributes; threads still agree
 spread="ensemble.input6=calibration.spread uniform -2 2"
 check "calibration.spread input: one warning line (fewer than 10 seeds), recorded in the attributes" \
-  "'$saren' ensemble '$d/tiny.ini' ensemble.output='$d/sp1.nc' ensemble.threads=1 '$spread' > /dev/null 2> '$d/sperr' && [ \$(wc -l < '$d/sperr') = 1 ] && grep -q 'warning:.*fewer than 10' '$d/sperr' && ncdump -h '$d/sp1.nc' | grep -q 'calibration_seeds = 4' && ncdump -h '$d/sp1.nc' | grep -q 'calibration_warning' && ncdump -h '$d/sp1.nc' | grep -q 'input_6:key = \"calibration.spread\"'"
+  "'$saren' ensemble --quiet '$d/tiny.ini' ensemble.output='$d/sp1.nc' ensemble.threads=1 '$spread' > /dev/null 2> '$d/sperr' && [ \$(wc -l < '$d/sperr') = 1 ] && grep -q 'warning:.*fewer than 10' '$d/sperr' && ncdump -h '$d/sp1.nc' | grep -q 'calibration_seeds = 4' && ncdump -h '$d/sp1.nc' | grep -q 'calibration_warning' && ncdump -h '$d/sp1.nc' | grep -q 'input_6:key = \"calibration.spread\"'"
 check "calibration.spread input: two threads = one process" \
   "'$saren' ensemble '$d/tiny.ini' ensemble.output='$d/sp2.nc' ensemble.threads=2 '$spread' > /dev/null 2>&1 && same '$d/sp1.nc' '$d/sp2.nc'"
 check "inputs reach the seasons: input_2 spans its range, some members flow and some do not" "'$py' -c \"
