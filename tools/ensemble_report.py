@@ -138,14 +138,65 @@ def closest(obs, onset, stop, fade, npulse, ok):
     return None if best is None else best[:2]
 
 
+def member_season(d, m, s):
+    """The `saren season` run of member m at site s: (INI text, command-line overrides).
+    The INI holds every season key of the ensemble's config (run.output left to the
+    user) with the site's file, observations and name; the overrides are the
+    ensemble's site_overrides, then the member's inputs (site-file keys such as
+    surface.albedo apply on the command line, as the ensemble applies them)."""
+    cfg = {}
+    for line in d.getncattr("config").splitlines():
+        k, _, v = line.partition(" = ")
+        # a NaN is a key left at its default ("not set": the config reader takes no nan)
+        if k and not k.startswith("ensemble.") and k != "run.output" and v.strip().lower() != "nan":
+            cfg[k] = v
+    cfg["season.site_file"] = d.getncattr("site_files").split("; ")[s]
+    obs = d.getncattr("observations").split("; ")[s]
+    cfg["season.observations"] = "" if obs == "none" else obs
+    cfg["season.site"] = d.getncattr("sites").split("; ")[s]
+    cfg["dem.seed"] = str(int(d["member_seed"][m]))  # the member's packing, should DEM mode be asked for
+    args = []
+    fixed = [ln.partition(" = ")[2] for ln in d.getncattr("config").splitlines() if ln.startswith("ensemble.site_overrides = ")]
+    if fixed and fixed[0].strip():
+        args += fixed[0].split()
+    nin = len(d.getncattr("input_keys").split())
+    for i in range(nin):
+        var = d[f"input_{i + 1}"]
+        key = var.getncattr("key")
+        val = repr(float(var[m]))
+        if key.split(".")[0] in ("site", "surface", "atmosphere", "salt"):
+            args.append(f"{key}={val}")
+        else:
+            cfg[key] = val
+    sections = {}
+    for k, v in cfg.items():
+        sec, _, name = k.partition(".")
+        sections.setdefault(sec, []).append(f"{name} = {v}")
+    ini = "".join(f"[{sec}]\n" + "\n".join(lines) + "\n" for sec, lines in sections.items())
+    return ini, args
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("file")
     ap.add_argument("--plots", help="directory for PNG plots (onset per site against the observed band, sensitivity bars)")
+    ap.add_argument("--member-season", nargs=3, metavar=("MEMBER", "SITE", "INI"),
+                    help="write member MEMBER's season at site index SITE (0-based) as a saren season config INI "
+                         "and print the command that reruns it (add slope.model=dem for its DEM-mode season)")
     a = ap.parse_args()
     import netCDF4
     d = netCDF4.Dataset(a.file)
     d.set_auto_mask(False)
+    if a.member_season:
+        m, s, path = int(a.member_season[0]), int(a.member_season[1]), a.member_season[2]
+        nm, ns = len(d.dimensions["member"]), len(d.getncattr("sites").split("; "))
+        if not (0 <= m < nm and 0 <= s < ns):
+            sys.exit(f"ensemble_report.py: --member-season: member {m} or site {s} out of range ({nm} members, {ns} sites)")
+        ini, args = member_season(d, m, s)
+        with open(path, "w") as f:
+            f.write(f"; member {m} of {a.file} at site {s} (tools/ensemble_report.py --member-season)\n" + ini)
+        print("saren season " + " ".join([path] + [f"'{x}'" if " " in x or "(" in x else x for x in args]))
+        return
     sites = d.getncattr("sites").split("; ")
     keys = [d[f"input_{i + 1}"].getncattr("key") for i in range(len(d.getncattr("input_keys").split()))]
     x = np.stack([d[f"input_{i + 1}"][:] for i in range(len(keys))], axis=1)

@@ -95,7 +95,7 @@ int saren_slope_dem_keys(saren_slope_dem_def *d, saren_key *k) {
   K("dem.mean_diameter", SAREN_KEY_DOUBLE, &d->mean_diameter, 1e-6, 0.01, "m", "mean grain diameter (paper Fig. 2: 250e-6)");
   K("dem.diameter_spread", SAREN_KEY_DOUBLE, &d->diameter_spread, 0, 0.01, "m", "diameters uniform in mean +- spread (paper §3.3: 50e-6)");
   K("dem.v_wet", SAREN_KEY_DOUBLE, &d->v_wet, 0, 1e-12, "m^3", "bridge volume of the wet deposit (paper Fig. 2: 2e-18)");
-  K("dem.seed", SAREN_KEY_INT, &d->seed, 0, 2e9, "", "seed of grain sizes and positions");
+  K("dem.seed", SAREN_KEY_INT, &d->seed, 0, 2147483647.0, "", "seed of grain sizes and positions (an ensemble member's: 31 bits)");
   K("dem.gravity", SAREN_KEY_DOUBLE, &d->gravity, 1e-3, 100, "m s-2", "gravity (3.7 Mars)");
   K("dem.k", SAREN_KEY_DOUBLE, &d->world.k, 1e-6, 1e12, "N m-1", "normal stiffness (repose default 10, docs/performance.md)");
   K("dem.tc_per_dt", SAREN_KEY_DOUBLE, &d->tc_per_dt, 2, 1e6, "", "t_c / dt (docs/model.md §1: 50)");

@@ -92,6 +92,23 @@ check "inputs reach the seasons: input_2 spans its range, some members flow and 
 import sys, netCDF4, numpy as np
 d = netCDF4.Dataset('$d/one.nc'); v = d['input_2'][:]; L = np.asarray(d['max_rsl_length'][:])
 sys.exit(0 if v.min() >= 0.1 and v.max() <= 0.3 and v.max() - v.min() > 0.1 and (L > 0).any() and (L == 0).any() else 1)\""
+# a member rerun alone (tools/ensemble_report.py --member-season writes its season config and
+# prints the command): saren season gives that member's onset, stop, fade, length and pulses
+# exactly, for a member that flows and one that does not
+for want in flow dry; do
+  m=$("$py" -c "
+import netCDF4, numpy as np
+e = netCDF4.Dataset('$d/one.nc'); e.set_auto_mask(False); L = np.asarray(e['max_rsl_length'][:, 0])
+print(int(np.nonzero(L > 0 if '$want' == 'flow' else L == 0)[0][0]))")
+  cmd=$("$py" tools/ensemble_report.py "$d/one.nc" --member-season "$m" 0 "$d/m$m.ini")
+  check "member $m ($want) rerun by saren season: the ensemble's numbers exactly" \
+    "eval \"'$saren' \${cmd#saren } run.output='$d/m$m.nc' --quiet\" > '$d/m$m.log' 2>&1 && '$py' -c \"
+import math, sys, netCDF4
+e, s = netCDF4.Dataset('$d/one.nc'), netCDF4.Dataset('$d/m$m.nc'); e.set_auto_mask(False)
+same = lambda a, b: (math.isnan(a) and math.isnan(b)) or a == b
+ok = all(same(float(e[k][$m, 0]), float(s.getncattr(k))) for k in ('onset_ls', 'stop_ls', 'fade_ls', 'max_rsl_length'))
+sys.exit(0 if ok and int(e['pulse_count'][$m, 0]) == int(s.getncattr('pulse_count')) else 1)\""
+done
 root=""; [ "$(id -u)" = 0 ] && root="--allow-run-as-root"
 # ensemble.reuse_spinup: members of one climate (only the depth and the calibration
 # spread differ) share the spin-up; a reused spin-up gives the bits of the member's own
