@@ -117,8 +117,9 @@ def wetness(x, keys, vmax, wet0, wet1):
 def closest(obs, onset, stop, fade, npulse, ok):
     """The member closest to a site's observed windows among those with RSL: the largest
     of |modelled - observed| / sd over the observed onset, stop and fade (circular Ls
-    differences), the pulse count breaking ties; None when no member has RSL or the
-    site has no date with an uncertainty. Returns (member, distance in sd)."""
+    differences; a date the member lacks counts 180 deg), the pulse count breaking ties;
+    None when no member has RSL or the site has no observations. Returns (member,
+    distance in sd)."""
     if not obs:
         return None
     best = None
@@ -126,12 +127,10 @@ def closest(obs, onset, stop, fade, npulse, ok):
         dist = 0.0
         for k, v in (("onset", onset), ("stop", stop), ("fade", fade)):
             if k in obs and obs[k][1] > 0:
-                if not math.isfinite(v[m]):
-                    dist = math.inf
-                    break
-                dist = max(dist, abs((v[m] - obs[k][0] + 180.0) % 360.0 - 180.0) / obs[k][1])
-        if not math.isfinite(dist):
-            continue
+                # a date the member does not have (no stop, no fade within the season) is as far as
+                # a date can be: 180 deg
+                off = abs((v[m] - obs[k][0] + 180.0) % 360.0 - 180.0) if math.isfinite(v[m]) else 180.0
+                dist = max(dist, off / obs[k][1])
         tie = abs(int(npulse[m]) - obs["pulses"]) if "pulses" in obs else 0
         if best is None or (dist, tie) < best[1:]:
             best = (m, dist, tie)

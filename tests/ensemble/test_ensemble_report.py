@@ -63,7 +63,7 @@ check(">= 1e-19 in 3, >= 1e-18 in 2 of 5" in out and "median" not in out and "qu
       f"wetness: threshold counts and quartiles ({out.splitlines()[0].strip()})")
 check("log10 V_max, Spearman rho: a +1.00, b -0.30" in out, f"wetness: a ranked first with rho +1 ({out.splitlines()[-1].strip()})")
 # closest member: the smallest worst-date distance in sd, circular across Ls 0, members
-# without RSL or without a date left out, the pulse count breaking a tie
+# without RSL left out, a missing date 180 deg away, the pulse count breaking a tie
 obs = {"onset": (350.0, 10.0), "fade": (40.0, 5.0), "pulses": 2}
 on = np.array([5.0, 340.0, 355.0, 345.0, np.nan])
 st = np.full(5, np.nan)
@@ -71,11 +71,14 @@ fa = np.array([45.0, 60.0, 45.0, 45.0, 40.0])
 npu = np.array([3, 2, 2, 2, 2])
 has = np.array([True, True, True, False, True])
 c = closest(obs, on, st, fa, npu, has)
-# member 0: max(15/10, 5/5) = 1.5; 1: max(1, 4) = 4; 2: max(0.5, 1) = 1; 3: no RSL; 4: no onset
+# member 0: max(15/10, 5/5) = 1.5; 1: max(1, 4) = 4; 2: max(0.5, 1) = 1; 3: no RSL; 4: no onset (18)
 check(c is not None and c[0] == 2 and abs(c[1] - 1.0) < 1e-12, f"closest member across Ls 0: {c} (member 2, 1 sd)")
 c2 = closest(obs, np.array([352.0, 348.0]), np.full(2, np.nan), np.array([41.0, 39.0]), np.array([3, 2]),
              np.array([True, True]))
 check(c2 is not None and c2[0] == 1, f"equal distances (0.2 sd): the member with the observed pulse count wins: {c2}")
+c3 = closest(obs, np.array([np.nan, 200.0]), st[:2], np.array([40.0, 40.0]), npu[:2], np.array([True, True]))
+check(c3 is not None and c3[0] == 1 and abs(c3[1] - 15.0) < 1e-12 and closest(obs, np.array([np.nan]), st[:1], fa[:1], npu[:1],
+      np.array([True]))[1] == 18.0, f"a missing onset counts 180 deg (18 sd), worse than one 150 deg off (15 sd): {c3}")
 check(closest(None, on, st, fa, npu, has) is None and closest(obs, on, st, fa, npu, np.zeros(5, bool)) is None,
       "no observations, or no member with RSL: no closest member")
 print(f"{fails} failed")
