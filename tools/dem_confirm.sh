@@ -6,7 +6,8 @@
 # grains), each under /usr/bin/time. Resumable: a run whose output exists is not
 # run again. Then prints one line per run: site, member, mode, flows, pulses (Ls,
 # lengthening), onset / stop / fade Ls, longest RSL, CPU.
-# usage: tools/dem_confirm.sh FILE OUTDIR [GRAINS (600)]
+# usage: tools/dem_confirm.sh FILE OUTDIR [GRAINS (600)]   (SITES="0 2": only those site indices,
+#        e.g. to run two at once on two cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 saren=${SAREN:-build/saren}
@@ -14,7 +15,7 @@ py=${PYTHON:-/usr/bin/python3}
 [ $# -ge 2 ] && [ -f "$1" ] && [ -d "$2" ] || { echo "usage: tools/dem_confirm.sh FILE OUTDIR [GRAINS]" >&2; exit 2; }
 file=$1; out=$2; grains=${3:-600}
 nsites=$("$py" -c "import netCDF4; print(len(netCDF4.Dataset('$file').getncattr('sites').split('; ')))")
-for s in $(seq 0 $((nsites - 1))); do
+for s in ${SITES:-$(seq 0 $((nsites - 1)))}; do
   # the closest member (the report's line), else the wettest
   m=$("$py" - "$file" "$s" <<'PY'
 import sys, numpy as np, netCDF4
