@@ -37,7 +37,7 @@ PY
   cmd=$("$py" tools/ensemble_report.py "$file" --member-season "$m" "$s" "$out/site${s}_m$m.ini")
   for mode in table dem; do
     o="$out/site${s}_m${m}_$mode.nc"
-    extra=""; [ $mode = dem ] && extra="slope.model=dem dem.grains=$grains"
+    extra=""; [ $mode = dem ] && extra="slope.model=dem dem.grains=$grains dem.v_cap=true"
     if [ ! -s "$o" ]; then
       echo "dem_confirm: site $s member $m ($why), $mode" >&2
       eval "/usr/bin/time -f '%U %S' -o '$out/site${s}_m${m}_$mode.time' '$saren' ${cmd#saren } $extra run.output='$o' --quiet" \

@@ -110,6 +110,8 @@ typedef struct saren_slope_dem_def {
                             * driest V the strip has stood at since it last changed (flow, deposit) */
   int v_depth;             /* SAREN_DEM_V_PROFILE (default) or SAREN_DEM_V_SENSITIVE (see "Bridge volume by depth") */
   double depth_scale;      /* climate depth per strip depth below the free surface; 1 (real grain depths) */
+  int v_cap;               /* 1: a grain's V beyond the Willett range (V/R^3 >= 1e-3) is held at
+                            * SAREN_DEM_V_CAP_R3 R^3 (counted in stats.v_capped); 0 (default): refused */
   double rho_bulk;         /* [kg m^-3] view: mass per site-equivalent volume (as table mode) */
   double h_cover;          /* [m] view: deposit that erases a track (as table mode) */
 } saren_slope_dem_def;
@@ -154,7 +156,12 @@ typedef struct saren_slope_dem_stats {
   double deposited;       /* site-equivalent volume of the inserted grains [m^3 per m] */
   int v_by_depth;         /* the last season gave each grain V at its depth (saren_season_run_dem) */
   double depth_scale;     /* def.depth_scale */
+  long v_capped;          /* grain-relaxations whose V def.v_cap held at SAREN_DEM_V_CAP_R3 R^3 */
 } saren_slope_dem_stats;
+
+/* def.v_cap: the largest V/R^3 a grain is given, just inside the Willett et al. (2000) range
+ * SAREN_WILLETT_MAX_V_R3 (saren/contact.h) */
+#define SAREN_DEM_V_CAP_R3 0.999e-3
 
 /* Build the strip and settle the sand at v_wet (no tracks). */
 saren_slope_dem *saren_slope_dem_create(const saren_slope_dem_def *d, saren_error *err);

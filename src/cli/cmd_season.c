@@ -174,6 +174,9 @@ static void print_dem(const saren_slope_dem *dem) {
            ds.wake_checks, (double)ds.woken / (double)ds.wake_checks, ds.fast_forward_steps);
   double vlo, vhi;
   saren_slope_dem_v_range(dem, &vlo, &vhi);
+  if (ds.v_capped)
+    printf("  V held at the Willett limit (V/R^3 = %g, dem.v_cap) for %ld grain-relaxations\n", SAREN_DEM_V_CAP_R3,
+           ds.v_capped);
   if (ds.v_by_depth)
     printf("  bridge volume by depth (x %g): grains' V %.3g to %.3g m^3 at the last relaxation\n", ds.depth_scale, vlo, vhi);
   else

@@ -85,6 +85,7 @@ void saren_slope_dem_def_default(saren_slope_dem_def *d) {
   d->reserve = 0.2;
   d->v_depth = SAREN_DEM_V_PROFILE;
   d->depth_scale = 1.0;        /* real grain depths (slope_dem.h) */
+  d->v_cap = 0;                /* V beyond the Willett range refused */
 }
 
 int saren_slope_dem_keys(saren_slope_dem_def *d, saren_key *k) {
@@ -119,6 +120,9 @@ int saren_slope_dem_keys(saren_slope_dem_def *d, saren_key *k) {
   k[n++] = (saren_key){"dem.v_depth", SAREN_KEY_ENUM, &d->v_depth, 0, 0, "profile|sensitive", "",
                        "each grain's V at its depth below the free surface, or V at season.depth for all", 0};
   K("dem.depth_scale", SAREN_KEY_DOUBLE, &d->depth_scale, 1e-3, 1e6, "", "climate depth per strip depth (1: real grain depths; 1/scale: site-equivalent)");
+  k[n++] = (saren_key){"dem.v_cap", SAREN_KEY_BOOL, &d->v_cap, 0, 1, NULL, "",
+                       "hold a grain's V beyond the Willett range (V/R^3 >= 1e-3: an ice-bonded or cemented contact) at "
+                       "0.999e-3 R^3 instead of refusing the run (counted in the summary)", 0};
   K("dem.reserve", SAREN_KEY_DOUBLE, &d->reserve, 0, 10, "", "capacity for deposited grains, fraction of dem.grains");
 #undef K
   return n;
@@ -342,6 +346,12 @@ saren_status saren_slope_dem_relax(saren_slope_dem *s, double V, double t, int s
                                    saren_error *err) {
   double c0 = saren_thread_cpu_seconds();
   s->woken0 = saren_world_get_stats(s->w).wake_woken;
+  if (s->def.v_cap) { /* the smallest grain sets the cap of the uniform V */
+    saren_grains g = saren_world_grains(s->w);
+    double rmin = INFINITY;
+    for (int i = 0; i < g.n; i++) rmin = fmin(rmin, g.r[i]);
+    if (g.n && V > SAREN_DEM_V_CAP_R3 * rmin * rmin * rmin) { V = SAREN_DEM_V_CAP_R3 * rmin * rmin * rmin; s->st.v_capped += g.n; }
+  }
   saren_status st = saren_world_set_bridge_volume(s->w, V, err);
   if (st) return st;
   s->vmin = s->vmax = V;
@@ -356,6 +366,10 @@ saren_status saren_slope_dem_relax_profile(saren_slope_dem *s, saren_dem_vprofil
   for (int i = 0; i < g.n; i++) s->gdepth[i] *= s->def.depth_scale;
   saren_status st = vz(ctx, g.n, s->gdepth, s->gv, err);
   if (st) return st;
+  for (int i = 0; s->def.v_cap && i < g.n; i++) { /* NaN and negative V stay for the world to refuse */
+    const double cap = SAREN_DEM_V_CAP_R3 * g.r[i] * g.r[i] * g.r[i];
+    if (s->gv[i] > cap) { s->gv[i] = cap; s->st.v_capped++; }
+  }
   /* the world refuses a negative, NaN or too large V (naming the grain) */
   s->woken0 = saren_world_get_stats(s->w).wake_woken;
   if ((st = saren_world_set_grain_volumes(s->w, s->gv, err))) return st;
@@ -728,7 +742,7 @@ saren_slope_dem *saren_slope_dem_create(const saren_slope_dem_def *d, saren_erro
 
 /* ---- restart ----------------------------------------------------------------- */
 
-#define STRIP_SCALARS 25
+#define STRIP_SCALARS 26
 
 saren_status saren_slope_dem_state(saren_slope_dem *s, const saren_state_io *io, saren_error *err) {
   saren_status st = saren_world_state(s->w, io, err);
@@ -737,7 +751,8 @@ saren_status saren_slope_dem_state(saren_slope_dem *s, const saren_state_io *io,
   double d[STRIP_SCALARS] = {s->budget, s->n_added, s->vmin, s->vmax, t->n_generated, t->n_inserted, t->n_left,
                              t->n_lost, t->relaxations, t->not_at_rest, t->skipped, t->sim_time, t->cpu_time,
                              t->settle_cpu, t->particle_steps, t->mobile_sleeping, t->dt, t->t_c, t->solid_fraction,
-                             t->deposited, t->v_by_depth, t->depth_scale, t->scale, s->view.n, s->cap};
+                             t->deposited, t->v_by_depth, t->depth_scale, t->scale, s->view.n, s->cap,
+                             (double)t->v_capped};
   const size_t nc = (size_t)s->view.n;
   if ((st = io->f64(io->user, "strip_scalars", STRIP_SCALARS, d, err))) return st;
   if (io->loading && (d[23] != s->view.n || d[24] != s->cap))
@@ -756,7 +771,7 @@ saren_status saren_slope_dem_state(saren_slope_dem *s, const saren_state_io *io,
   t->relaxations = (long)d[8]; t->not_at_rest = (long)d[9]; t->skipped = (long)d[10]; t->sim_time = d[11];
   t->cpu_time = d[12]; t->settle_cpu = d[13]; t->particle_steps = (long)d[14]; t->mobile_sleeping = (long)d[15];
   t->dt = d[16]; t->t_c = d[17]; t->solid_fraction = d[18]; t->deposited = d[19]; t->v_by_depth = (int)d[20];
-  t->depth_scale = d[21]; t->scale = d[22];
+  t->depth_scale = d[21]; t->scale = d[22]; t->v_capped = (long)d[25];
   return SAREN_OK;
 }
 

@@ -30,6 +30,16 @@ check "grains conserved (final + left = generated + inserted), none lost" \
 check "the drying made at least one flow" "grep -q '^flows: [1-9]' '$d/log'"
 "$saren" season runs/season_ramp_dem.ini calibration.table="$d/table.nc" dem.layers=0 run.output="$d/bad.nc" > "$d/log2" 2>&1
 rc2=$?
+# V beyond the Willett range (V/R^3 = 3e-15 / (1e-4)^3 = 3e-3 >= 1e-3): refused in one line by
+# default; dem.v_cap holds it at 0.999e-3 R^3 and says so
+"$saren" season runs/season_ramp_dem.ini calibration.table="$d/table.nc" dem.grains=100 season.sols=20 ramp.v_wet=3e-15 \
+  run.output="$d/w0.nc" > "$d/w0.log" 2> "$d/w0.err"; rcw0=$?
+check "V beyond the Willett range refused in one line, no output" \
+  "[ $rcw0 -ne 0 ] && [ \$(wc -l < '$d/w0.err') -eq 1 ] && grep -q 'Willett' '$d/w0.err' && [ ! -e '$d/w0.nc' ]"
+"$saren" season runs/season_ramp_dem.ini calibration.table="$d/table.nc" dem.grains=100 season.sols=20 ramp.v_wet=3e-15 \
+  dem.v_cap=true run.output="$d/w1.nc" > "$d/w1.log" 2>&1; rcw1=$?
+check "dem.v_cap: the same run completes, V held at the Willett limit (summary)" \
+  "[ $rcw1 -eq 0 ] && [ -f '$d/w1.nc' ] && grep -q 'V held at the Willett limit (V/R^3 = 0.000999, dem.v_cap) for [1-9]' '$d/w1.log'"
 check "dem.layers = 0 refused, naming the key, no output" "[ $rc2 -ne 0 ] && grep -q 'dem.layers' '$d/log2' && [ ! -e '$d/bad.nc' ]"
 echo "$fail failed"
 [ $fail -eq 0 ]
