@@ -20,6 +20,7 @@ printed beside them. Onset Ls is unwrapped around its circular mean first.
 """
 import argparse
 import math
+import shlex
 import sys
 
 import numpy as np
@@ -143,27 +144,22 @@ def member_season(d, m, s):
     user) with the site's file, observations and name; the overrides are the
     ensemble's site_overrides, then the member's inputs (site-file keys such as
     surface.albedo apply on the command line, as the ensemble applies them)."""
-    cfg = {}
-    for line in d.getncattr("config").splitlines():
-        k, _, v = line.partition(" = ")
-        # a NaN is a key left at its default ("not set": the config reader takes no nan)
-        if k and not k.startswith("ensemble.") and k != "run.output" and v.strip().lower() != "nan":
-            cfg[k] = v
+    recorded = dict(line.partition(" = ")[::2] for line in d.getncattr("config").splitlines() if " = " in line)
+    # a NaN is a key left at its default ("not set": the config reader takes no nan)
+    cfg = {k: v for k, v in recorded.items()
+           if not k.startswith("ensemble.") and k != "run.output" and v.strip().lower() != "nan"}
     cfg["season.site_file"] = d.getncattr("site_files").split("; ")[s]
     obs = d.getncattr("observations").split("; ")[s]
     cfg["season.observations"] = "" if obs == "none" else obs
     cfg["season.site"] = d.getncattr("sites").split("; ")[s]
     cfg["dem.seed"] = str(int(d["member_seed"][m]))  # the member's packing, should DEM mode be asked for
-    args = []
-    fixed = [ln.partition(" = ")[2] for ln in d.getncattr("config").splitlines() if ln.startswith("ensemble.site_overrides = ")]
-    if fixed and fixed[0].strip():
-        args += fixed[0].split()
+    args = recorded.get("ensemble.site_overrides", "").split()
     nin = len(d.getncattr("input_keys").split())
     for i in range(nin):
         var = d[f"input_{i + 1}"]
         key = var.getncattr("key")
         val = repr(float(var[m]))
-        if key.split(".")[0] in ("site", "surface", "atmosphere", "salt"):
+        if key.split(".")[0] in ("site", "surface", "atmosphere", "salt"):  # site-file keys (cli_is_site_key)
             args.append(f"{key}={val}")
         else:
             cfg[key] = val
@@ -194,7 +190,7 @@ def main():
         ini, args = member_season(d, m, s)
         with open(path, "w") as f:
             f.write(f"; member {m} of {a.file} at site {s} (tools/ensemble_report.py --member-season)\n" + ini)
-        print("saren season " + " ".join([path] + [f"'{x}'" if " " in x or "(" in x else x for x in args]))
+        print("saren season " + " ".join(shlex.quote(x) for x in [path] + args))
         return
     sites = d.getncattr("sites").split("; ")
     keys = [d[f"input_{i + 1}"].getncattr("key") for i in range(len(d.getncattr("input_keys").split()))]

@@ -342,6 +342,9 @@ void saren_slope_dem_v_range(const saren_slope_dem *s, double *vmin, double *vma
 static saren_status relax_body(saren_slope_dem *s, double t, int settle, saren_dem_flow *flow, double c0,
                                saren_error *err);
 
+/* dem.v_cap: the largest V a grain of radius r is given */
+static double v_cap_of(double r) { return SAREN_DEM_V_CAP_R3 * r * r * r; }
+
 saren_status saren_slope_dem_relax(saren_slope_dem *s, double V, double t, int settle, saren_dem_flow *flow,
                                    saren_error *err) {
   double c0 = saren_thread_cpu_seconds();
@@ -350,7 +353,7 @@ saren_status saren_slope_dem_relax(saren_slope_dem *s, double V, double t, int s
     saren_grains g = saren_world_grains(s->w);
     double rmin = INFINITY;
     for (int i = 0; i < g.n; i++) rmin = fmin(rmin, g.r[i]);
-    if (g.n && V > SAREN_DEM_V_CAP_R3 * rmin * rmin * rmin) { V = SAREN_DEM_V_CAP_R3 * rmin * rmin * rmin; s->st.v_capped += g.n; }
+    if (g.n && V > v_cap_of(rmin)) { V = v_cap_of(rmin); s->st.v_capped += g.n; }
   }
   saren_status st = saren_world_set_bridge_volume(s->w, V, err);
   if (st) return st;
@@ -367,8 +370,7 @@ saren_status saren_slope_dem_relax_profile(saren_slope_dem *s, saren_dem_vprofil
   saren_status st = vz(ctx, g.n, s->gdepth, s->gv, err);
   if (st) return st;
   for (int i = 0; s->def.v_cap && i < g.n; i++) { /* NaN and negative V stay for the world to refuse */
-    const double cap = SAREN_DEM_V_CAP_R3 * g.r[i] * g.r[i] * g.r[i];
-    if (s->gv[i] > cap) { s->gv[i] = cap; s->st.v_capped++; }
+    if (s->gv[i] > v_cap_of(g.r[i])) { s->gv[i] = v_cap_of(g.r[i]); s->st.v_capped++; }
   }
   /* the world refuses a negative, NaN or too large V (naming the grain) */
   s->woken0 = saren_world_get_stats(s->w).wake_woken;
