@@ -106,6 +106,10 @@ typedef struct saren_isotherm_def {
   double theta_round; /* rounding of theta^nu at theta = 0 (1e-12; numerical, docs/regolith-water.md) */
 } saren_isotherm_def;
 
+/* The loosest rtol and atol the column accepts, also after any factor on them: at 0.1 the
+ * water's allowed error exceeded the pore vapour itself (docs/regolith-water.md, "Positivity") */
+#define SAREN_CLIMATE_TOL_MAX 1e-2
+
 /* Numerics and the regolith properties not in the site file. SI units. */
 typedef struct saren_climate_def {
   int layers;             /* number of layers N (>= 3; default 32) */
@@ -126,6 +130,8 @@ typedef struct saren_climate_def {
                              for switch_tol_window s after every re-initialisation (phase switch, sunrise,
                              sunset); 1: off (docs/climate-numerics.md, "Cost of a phase switch") */
   double switch_tol_window; /* [s] (120) */
+  double dry_tol_factor;  /* rtol and atol of every unknown times this while no layer holds a bridge (every phase
+                             ABSENT or RESIDUE); 1: off (docs/climate-numerics.md, "Looser tolerances while dry") */
   int flat_column;        /* 1: a flat column beside the slope gives the terrain IR (docs/model.md §2); 0: T_flat = T_slope */
   double t_start;         /* model time of the initial state [s] (0: Ls = 0, midnight) */
   double t_init;          /* initial temperature [K]; NaN: annual-mean radiative equilibrium */

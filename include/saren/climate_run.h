@@ -23,12 +23,14 @@ typedef struct saren_event_list {
   int n, cap;
 } saren_event_list;
 
-/* Record of one span: V and the bridge phase at 1 and 5 cm every `dt`, and the Ls of
+/* Record of one span: V, T, RH and the bridge phase at 1 and 5 cm every `dt`, and the Ls of
  * the drying (LIQUID -> ABSENT or RESIDUE) and wetting (ABSENT or RESIDUE -> LIQUID)
  * events of the layers holding 1 and 5 cm. */
 typedef struct saren_year_record {
   int n;
   double *v1, *v5;
+  double *t1, *t5;      /* temperature [K] */
+  double *rh1, *rh5;    /* pore RH w.r.t. ice [fraction] */
   signed char *q1, *q5; /* saren_bridge_phase at the samples */
   saren_event_list dry1, dry5, wet1, wet5;
   double *y_end;     /* state at the end of the run (n_state unknowns) */
@@ -123,6 +125,8 @@ typedef struct saren_climate_errors {
   double v1_same, v5_same;   /* samples where the phases agree */
   int straddle1, straddle5;  /* samples where they differ */
   double ls_dry, ls_wet;     /* max |ΔLs| of paired drying / wetting events [deg] */
+  double t1, t5;             /* max |ΔT| [K] over all samples */
+  double rh1, rh5;           /* max |ΔRH| / RH_ref over the samples with RH_ref > 1e-3 (relative) */
   int unmatched;             /* events of either kind and depth without a partner */
 } saren_climate_errors;
 

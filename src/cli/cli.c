@@ -61,6 +61,26 @@ int cli_load(const cli_args *a, const saren_key *keys, int nkeys) {
   return 0;
 }
 
+void cli_key_origin(const cli_args *a, const char *key, char *where, size_t cap) {
+  size_t n = strlen(key);
+  for (int i = a->noverrides - 1; i >= 0; i--)
+    if (strncmp(a->overrides[i], key, n) == 0 && a->overrides[i][n] == '=') {
+      snprintf(where, cap, "override '%s'", a->overrides[i]);
+      return;
+    }
+  snprintf(where, cap, "%s", a->config ? a->config : "(no config file)");
+}
+
+int cli_tol_factor_check(const cli_args *a, const char *key, double factor, double rtol, double atol, char *msg,
+                         size_t cap) {
+  if (!(factor * fmax(rtol, atol) > SAREN_CLIMATE_TOL_MAX)) return 0;
+  char where[SAREN_STR_MAX + 64];
+  cli_key_origin(a, key, where, sizeof where);
+  snprintf(msg, cap, "%s: key '%s': %g times rtol %g and atol %g must stay <= %g", where, key, factor, rtol, atol,
+           SAREN_CLIMATE_TOL_MAX);
+  return 1;
+}
+
 void cli_help(const cli_args *a, const char *synopsis, const char *description, const saren_key *keys, int nkeys) {
   printf("usage: saren %s %s\n\n%s\n", a->cmd, synopsis, description);
   printf("\noptions: --help; --quiet (no progress lines on stderr; off a terminal they come every\n"

@@ -2,6 +2,7 @@
 #ifndef SAREN_CLI_H
 #define SAREN_CLI_H
 
+#include "saren/climate.h"
 #include <stdio.h>
 
 #include "saren/common.h"
@@ -36,6 +37,12 @@ int cli_error(const cli_args *a, const char *msg);
 
 /* Load config; on error print one line and return non-zero. */
 int cli_load(const cli_args *a, const saren_key *keys, int nkeys);
+/* "override 'KEY=...'" (the last one given) or the config file's name, for messages about KEY */
+void cli_key_origin(const cli_args *a, const char *key, char *where, size_t cap);
+/* A tolerance factor KEY that would take rtol or atol above SAREN_CLIMATE_TOL_MAX: the error line
+ * (naming KEY and where it was set) into msg, returns 1; else 0 */
+int cli_tol_factor_check(const cli_args *a, const char *key, double factor, double rtol, double atol, char *msg,
+                         size_t cap);
 
 /* Print usage + keys for --help. */
 void cli_help(const cli_args *a, const char *synopsis, const char *description, const saren_key *keys, int nkeys);

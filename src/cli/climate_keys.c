@@ -53,6 +53,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
   o->bench_check = 1;
   o->bench_baseline = 1;
   o->bench_ref_rtol = 1e-8;
+  o->bench_spinup_factor = 1.0;
   o->bench_cap_s = 20.0;
   o->bench_sols = 67;
   o->bench_atol_ratio = 10.0; /* the default run.atol / run.rtol */
@@ -69,6 +70,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
       {"run.tangent_roots", SAREN_KEY_BOOL, &d->tangent_roots, 0, 1, NULL, "", "stop at extrema of RH - DRH (a_w - ERH) near 0, so no brief crossing inside one step is missed (equilibrium exchange)", 0},
       {"run.linalg", SAREN_KEY_ENUM, &d->linalg, 0, 0, "saren|sundials", "", "vector and band kernels: saren's (-O3) or the SUNDIALS library's (same arithmetic but for the band solve's last bits)", 0},
       {"run.switch_tol_factor", SAREN_KEY_DOUBLE, &d->switch_tol_factor, 1, 1e4, NULL, "", "rtol and atol of the water (and CO2 frost) times this for run.switch_tol_window after every CVODE re-initialisation (phase switch, sunrise, sunset): 1 off (default); 1000 takes 0.46x the steps of 10 sols of switches at the default's error; not checked with ice.pore_ice=1, where it changes the switch count (docs/climate-numerics.md, \"Cost of a phase switch\")", 0},
+      {"run.dry_tol_factor", SAREN_KEY_DOUBLE, &d->dry_tol_factor, 1, 1e5, NULL, "", "rtol and atol of every unknown times this while no layer holds a bridge (liquid or frozen): 1 off (default); rtol and atol times it must stay <= 0.01 (docs/climate-numerics.md, \"Looser tolerances while dry\")", 0},
       {"run.switch_tol_window", SAREN_KEY_DOUBLE, &d->switch_tol_window, 1, 1e5, NULL, "s", "length of the loosened window after a re-initialisation (default 120)", 0},
       {"run.layers", SAREN_KEY_INT, &d->layers, 3, 200, NULL, "", "number of layers (geometric grid)", 0},
       {"run.dz_top", SAREN_KEY_DOUBLE, &d->dz_top, 1e-5, 0.1, NULL, "m", "thickness of the top layer", 0},
@@ -86,6 +88,7 @@ int climate_keys(climate_opts *o, saren_key *keys, int max) {
       {"bench.cap", SAREN_KEY_DOUBLE, &o->bench_cap_s, 1, 3600, NULL, "s", "sweep: wall-time cap of a GSL rkf45 run", 0},
       {"bench.atol_ratio", SAREN_KEY_DOUBLE, &o->bench_atol_ratio, 1e-6, 1e6, NULL, "", "sweep: atol = ratio x rtol (default 10, as run.atol = 10 run.rtol)", 0},
       {"bench.sols", SAREN_KEY_INT, &o->bench_sols, 1, 2000, NULL, "sols", "sweep: length of each run", 0},
+      {"bench.spinup_factor", SAREN_KEY_DOUBLE, &o->bench_spinup_factor, 1, 1e5, NULL, "", "time: the timed years start from a spin-up year at rtol and atol times this; the reference from the strict spin-up (the error then includes the spin-up's)", 0},
       {"bench.span", SAREN_KEY_INT, &o->bench_span, 0, 2000, NULL, "sols", "time: sols timed from the sweep's start state (a sol-mean year, then 10 diurnal sols) instead of a year after a diurnal spin-up year (0: the year)", 0},
   };
   int nown = (int)(sizeof own / sizeof own[0]);

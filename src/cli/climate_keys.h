@@ -27,6 +27,7 @@ typedef struct climate_opts {
   double bench_ref_rtol;
   double bench_cap_s; /* wall-time cap of a GSL rkf45 run */
   int bench_sols;     /* sweep: sols per run */
+  double bench_spinup_factor; /* time: rtol and atol of the spin-up year times this (the reference's spin-up strict) */
   int bench_span;     /* time: sols timed from the sweep's start state (0: a year from a diurnal spin-up year) */
   double bench_atol_ratio; /* sweep: atol = ratio x rtol */
 } climate_opts;

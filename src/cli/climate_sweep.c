@@ -119,6 +119,7 @@ int climate_sweep(const cli_args *a, climate_opts *o) {
   dr.rtol = o->bench_ref_rtol;
   dr.atol = o->bench_ref_rtol / 10;
   dr.switch_tol_factor = 1.0; /* the reference keeps its tolerances after every switch */
+  dr.dry_tol_factor = 1.0;    /* and while the column is dry */
   dr.t_start = t0;
   if (saren_climate_run_span(&o->site, &dr, t0, y, ph, dt, span, &ref, &err)) {
     free(y);

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "cli.h"
 #include "climate_keys.h"
@@ -582,6 +583,11 @@ int cmd_climate(const cli_args *a) {
   if (a->help) { cli_help(a, SYNOPSIS, DESCRIPTION, keys, nk); return 0; }
   if (!a->config) return cli_error(a, "needs a site file: saren climate climate/SITE.ini [section.key=value ...]");
   if (cli_load(a, keys, nk)) return 1;
+  char tmsg[SAREN_STR_MAX + 256];
+  if (cli_tol_factor_check(a, "run.dry_tol_factor", o.def.dry_tol_factor, o.def.rtol, o.def.atol, tmsg, sizeof tmsg)) {
+    saren_site_free(&o.site);
+    return cli_error(a, tmsg);
+  }
   saren_error err = {0};
   if (saren_site_finish(&o.site, a->config, &err) != SAREN_OK) { saren_site_free(&o.site); return cli_error(a, err.msg); }
   default_output(&o, a->config);
@@ -667,6 +673,12 @@ int bench_climate(const cli_args *args) {
   cli_args a2 = *a;
   a2.config = path;
   if (cli_load(&a2, keys, nk)) return 1;
+  char tmsg[SAREN_STR_MAX + 256];
+  if (cli_tol_factor_check(&a2, "run.dry_tol_factor", o.def.dry_tol_factor, o.def.rtol, o.def.atol, tmsg, sizeof tmsg) ||
+      cli_tol_factor_check(&a2, "bench.spinup_factor", o.bench_spinup_factor, o.def.rtol, o.def.atol, tmsg, sizeof tmsg)) {
+    saren_site_free(&o.site);
+    return cli_error(a, tmsg);
+  }
   saren_error err = {0};
   if (saren_site_finish(&o.site, path, &err) != SAREN_OK) { saren_site_free(&o.site); return cli_error(a, err.msg); }
   if (o.bench_mode == 1) {
@@ -674,8 +686,8 @@ int bench_climate(const cli_args *args) {
     saren_site_free(&o.site);
     return rc;
   }
-  double *y = NULL;
-  signed char *ph = NULL;
+  double *y = NULL, *yr = NULL; /* yr, phr: the reference's start (the strict spin-up) */
+  signed char *ph = NULL, *phr = NULL;
   int n = 0, rc = 0;
   saren_year_record ref;
   memset(&ref, 0, sizeof ref);
@@ -685,16 +697,34 @@ int bench_climate(const cli_args *args) {
   double t0 = SAREN_MARS_YEAR_S, ls0 = 0.0;
   const double dt = o.output_interval, span = o.bench_span > 0 ? o.bench_span * SAREN_MARS_SOL_S : SAREN_MARS_YEAR_S;
   int N0 = 0;
-  /* the start state without run.switch_tol_factor, so that runs with and without it start
-   * from one state */
+  /* the start state without run.switch_tol_factor or run.dry_tol_factor, so that runs with and
+   * without them start from one state */
   saren_climate_def d0 = o.def;
   d0.switch_tol_factor = 1.0;
+  d0.dry_tol_factor = 1.0;
   if (o.bench_span > 0 ? climate_sweep_start(&o, &d0, &y, &ph, &n, &N0, &t0, &ls0, &err)
                        : saren_climate_spun_state(&o.site, &d0, &y, &ph, &n, &err)) {
     rc = cli_error(a, err.msg);
     goto out;
   }
   if (o.bench_span > 0) printf("span: %d sols from Ls %.2f (a sol-mean year, then 10 diurnal sols)\n", o.bench_span, ls0);
+  /* bench.spinup_factor: the timed years from a loosened spin-up year, the reference from the strict one */
+  yr = y;
+  phr = ph;
+  if (o.bench_spinup_factor > 1.0 && o.bench_span == 0) {
+    saren_climate_def dl = d0;
+    dl.rtol *= o.bench_spinup_factor;
+    dl.atol *= o.bench_spinup_factor;
+    clock_t c0 = clock();
+    if (saren_climate_spun_state(&o.site, &dl, &y, &ph, &n, &err)) {
+      y = yr;
+      ph = phr;
+      yr = NULL;
+      rc = cli_error(a, err.msg);
+      goto out;
+    }
+    printf("spin-up year at rtol %g, atol %g: %.3f s cpu\n", dl.rtol, dl.atol, (double)(clock() - c0) / CLOCKS_PER_SEC);
+  }
   saren_year_record rec;
   memset(&rec, 0, sizeof rec);
   /* the baseline: the same year on the library's own kernels, interleaved run by run so that
@@ -751,7 +781,8 @@ int bench_climate(const cli_args *args) {
     dr.rtol = o.bench_ref_rtol;
     dr.atol = o.bench_ref_rtol * 1e-1;
     dr.switch_tol_factor = 1.0; /* the reference keeps its tolerances after every switch */
-    if (saren_climate_run_span(&o.site, &dr, t0, y, ph, dt, span, &ref, &err)) { rc = cli_error(a, err.msg); saren_year_record_free(&rec); goto out; }
+    dr.dry_tol_factor = 1.0;    /* and while the column is dry */
+    if (saren_climate_run_span(&o.site, &dr, t0, yr, phr, dt, span, &ref, &err)) { rc = cli_error(a, err.msg); saren_year_record_free(&rec); goto out; }
     saren_climate_errors e = saren_climate_compare(&rec, &ref);
     double m1 = e.vmax1, m5 = e.vmax5, a1 = m1 > 0 ? e.v1 * m1 : e.v1;
     printf("reference: max V %.3g m^3 at 1 cm, %.3g m^3 at 5 cm; max |V - V_ref| at 1 cm %.3g m^3%s\n", m1, m5, a1,
@@ -764,6 +795,8 @@ int bench_climate(const cli_args *args) {
            "wetting-event Ls %.3g deg (%d + %d drying, %d + %d wetting events in the reference, %d unpaired)\n",
            dr.rtol, ref.wall_s, 100 * e.v1, 100 * e.v1_same, e.straddle1, 100 * e.v5, 100 * e.v5_same, e.straddle5,
            e.ls_dry, e.ls_wet, ref.dry1.n, ref.dry5.n, ref.wet1.n, ref.wet5.n, e.unmatched);
+    printf("error against rtol %g: T at 1 cm %.3g K, at 5 cm %.3g K; RH (w.r.t. ice, relative, where RH_ref > 1e-3) at 1 cm "
+           "%.3g, at 5 cm %.3g\n", dr.rtol, e.t1, e.t5, e.rh1, e.rh5);
     if (m1 > 1e-22) /* a max-norm error can come from one marginal switch: say how many samples carry it */
       printf("samples off by more than 1 %% of the maximum: %d at 1 cm, %d at 5 cm, of %d\n", e.off1, e.off5, ref.n);
   }
@@ -774,6 +807,8 @@ out:
   free(walls);
   free(cpus);
   free(bwalls);
+  if (yr && yr != y) free(yr);
+  if (phr && phr != ph) free(phr);
   free(y);
   free(ph);
   saren_site_free(&o.site);

@@ -18,15 +18,8 @@ static int ens_error(const cli_args *a, const char *msg) {
   return 1;
 }
 
-/* "override 'ensemble.input2=...'" or the config file, for messages about a key */
 static void key_origin(const cli_args *a, const char *key, char *where, size_t cap) {
-  size_t n = strlen(key);
-  for (int i = a->noverrides - 1; i >= 0; i--)
-    if (strncmp(a->overrides[i], key, n) == 0 && a->overrides[i][n] == '=') {
-      snprintf(where, cap, "override '%s'", a->overrides[i]);
-      return;
-    }
-  snprintf(where, cap, "%s", a->config ? a->config : "(no config file)");
+  cli_key_origin(a, key, where, cap);
 }
 
 static const char *cf_units(const char *u) {
@@ -255,6 +248,7 @@ static int setup(ens_ctx *E, ens_keys *K, int nranks, char **dump) {
              where, E->members, nranks - 1, nranks, E->members + 1);
     return ens_error(a, msg);
   }
+  if (season_tol_check(a, &E->base, msg, sizeof msg)) return ens_error(a, msg);
   if (E->base.source != 0) {
     key_origin(a, "season.source", where, sizeof where);
     snprintf(msg, sizeof msg, "%s: key 'season.source': an ensemble member is a climate season (season.source = climate)", where);

@@ -224,6 +224,8 @@ int cmd_season(const cli_args *a0) {
     return 0;
   }
   if (cli_load(a, keys_all, nk)) return 1;
+  char tmsg[SAREN_STR_MAX + 256];
+  if (season_tol_check(a, &c, tmsg, sizeof tmsg)) return cli_error(a, tmsg);
   saren_error err = {0};
   static season_state S;
   season_opts opt = {.verbose = 1, .nsite_ov = nsite, .site_ov = site_ov};

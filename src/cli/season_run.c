@@ -42,6 +42,8 @@ void season_cfg_init(season_cfg *c) {
   c->c_forcing = cdef.forcing == SAREN_FORCING_SOL_MEAN ? 1 : 0;
   c->c_layers = cdef.layers;
   c->c_rtol = cdef.rtol;
+  c->c_dry_tol = cdef.dry_tol_factor;
+  c->c_spin_tol = 1.0;
   c->c_spinup = rd.spinup_years;
   c->c_vinit = cdef.v_init;
   c->c_sample_sols = rd.sample_sols;
@@ -55,6 +57,11 @@ void season_cfg_init(season_cfg *c) {
   saren_slope_dem_def_default(&c->dem);
 }
 
+int season_tol_check(const cli_args *a, const season_cfg *c, char *msg, size_t cap) {
+  return cli_tol_factor_check(a, "climate.dry_tol_factor", c->c_dry_tol, c->c_rtol, c->cphys.atol, msg, cap) ||
+         cli_tol_factor_check(a, "climate.spinup_tol_factor", c->c_spin_tol, c->c_rtol, c->cphys.atol, msg, cap);
+}
+
 int season_keys(season_cfg *c, saren_key *out) {
   saren_key keys[] = {
       {"run.output", SAREN_KEY_STRING, c->output, 0, 0, NULL, "", "output NetCDF file", 0},
@@ -64,7 +71,9 @@ int season_keys(season_cfg *c, saren_key *out) {
       {"season.source", SAREN_KEY_ENUM, &c->source, 0, 0, "climate|file|ramp", "", "V(t): the climate model, a saren climate output file, or a synthetic ramp (tests/demos)", 0},
       {"climate.forcing", SAREN_KEY_ENUM, &c->c_forcing, 0, 0, "diurnal|sol-mean", "", "source = climate: diurnal cycle or sol-averaged insolation", 0},
       {"climate.layers", SAREN_KEY_INT, &c->c_layers, 3, 400, NULL, "", "source = climate: layers of the column", 0},
-      {"climate.rtol", SAREN_KEY_DOUBLE, &c->c_rtol, 1e-12, 0.1, NULL, "", "source = climate: CVODE relative tolerance (docs/climate-numerics.md)", 0},
+      {"climate.rtol", SAREN_KEY_DOUBLE, &c->c_rtol, 1e-12, SAREN_CLIMATE_TOL_MAX, NULL, "", "source = climate: CVODE relative tolerance (docs/climate-numerics.md)", 0},
+      {"climate.dry_tol_factor", SAREN_KEY_DOUBLE, &c->c_dry_tol, 1, 1e5, NULL, "", "source = climate: rtol and atol times this while no layer holds a bridge (1: off; docs/climate-numerics.md, \"Looser tolerances while dry\")", 0},
+      {"climate.spinup_tol_factor", SAREN_KEY_DOUBLE, &c->c_spin_tol, 1, 1e5, NULL, "", "source = climate: rtol and atol of the spin-up years times this (1: off; docs/climate-numerics.md, \"A looser spin-up\")", 0},
       {"climate.spinup_years", SAREN_KEY_INT, &c->c_spinup, 0, 50, NULL, "Mars years", "source = climate: years integrated before the coupled run", 0},
       {"climate.v_init", SAREN_KEY_DOUBLE, &c->c_vinit, 0, 1e-12, NULL, "m^3", "source = climate: initial bridge volume in every layer", 0},
       {"climate.sample_sols", SAREN_KEY_DOUBLE, &c->c_sample_sols, 1e-4, 1, NULL, "sol", "source = climate: sub-step for the RH sol maxima and rising V", 0},
@@ -172,6 +181,7 @@ static saren_climate_def climate_def(const season_cfg *c, double t_start) {
   cdef.forcing = c->c_forcing ? SAREN_FORCING_SOL_MEAN : SAREN_FORCING_DIURNAL;
   cdef.layers = c->c_layers;
   cdef.rtol = c->c_rtol;
+  cdef.dry_tol_factor = c->c_dry_tol;
   cdef.v_init = c->c_vinit;
   cdef.t_start = t_start;
   return cdef;
@@ -179,6 +189,16 @@ static saren_climate_def climate_def(const season_cfg *c, double t_start) {
 
 static saren_climate *climate_new(season_cfg *c, season_state *S, double t_start, saren_error *err) {
   saren_climate_def cdef = climate_def(c, t_start);
+  return saren_climate_create(&S->site, &cdef, err);
+}
+
+/* the column of the spin-up: the season's, at rtol and atol times climate.spinup_tol_factor
+ * (spin_restore then continues on a column at the season's own tolerances) */
+static saren_climate *climate_new_spinup(season_cfg *c, season_state *S, saren_error *err) {
+  saren_climate_def cdef = climate_def(c, 0.0);
+  cdef.rtol *= c->c_spin_tol;
+  cdef.atol *= c->c_spin_tol;
+  cdef.dry_tol_factor = 1.0; /* the spin-up's tolerances are its own */
   return saren_climate_create(&S->site, &cdef, err);
 }
 
@@ -213,8 +233,8 @@ static char *spin_key(const season_cfg *c, const season_opts *opt) {
   for (int i = 0; k && i <= opt->nsite_ov; i++) {
     char line[SAREN_STR_MAX + 256];
     int m = i < opt->nsite_ov ? snprintf(line, sizeof line, "\noverride %s", opt->site_ov[i])
-                              : snprintf(line, sizeof line, "\nclimate forcing=%d layers=%d rtol=%.17g v_init=%.17g spinup_years=%d",
-                                         c->c_forcing, c->c_layers, c->c_rtol, c->c_vinit, c->c_spinup);
+                              : snprintf(line, sizeof line, "\nclimate forcing=%d layers=%d rtol=%.17g v_init=%.17g spinup_years=%d dry_tol=%.17g spin_tol=%.17g",
+                                         c->c_forcing, c->c_layers, c->c_rtol, c->c_vinit, c->c_spinup, c->c_dry_tol, c->c_spin_tol);
     if (n + (size_t)m + 1 > cap) { char *t = realloc(k, cap = n + (size_t)m + 1024); if (!t) { free(k); return NULL; } k = t; }
     memcpy(k + n, line, (size_t)m);
     n += (size_t)m;
@@ -291,7 +311,7 @@ static saren_status climate_source(season_cfg *c, const season_opts *opt, season
     saren_climate_def cdef = climate_def(c, 0.0);
     return climate_resume(c, opt, S, &cdef, err);
   }
-  S->clim = climate_new(c, S, 0.0, err);
+  S->clim = c->c_spinup > 0 ? climate_new_spinup(c, S, err) : climate_new(c, S, 0.0, err);
   st = S->clim ? SAREN_OK : (err->status ? err->status : SAREN_ESOLVER);
   double Y = SAREN_MARS_YEAR_S;
   /* spin-up; the last spin-up year is sampled every sol/4 for the Ls of the
@@ -319,8 +339,9 @@ static saren_status climate_source(season_cfg *c, const season_opts *opt, season
     if (!(st = stop_check(opt, S->clim, err))) st = saren_climate_advance(S->clim, t_spin + (t_c - t_spin) * m / 100.0, err);
   if (opt->verbose) cli_progress_end();
   if (opt->verbose && !st && c->c_spinup > 0)
-    printf("climate spin-up: %d Mars years; largest V at %g m in the last: %.3g m^3 at Ls %.1f; coupled run from Ls %.1f\n",
-           c->c_spinup, c->depth, vmax, ls_vmax, ls0);
+    printf("climate spin-up: %d Mars years at rtol %g, atol %g%s; largest V at %g m in the last: %.3g m^3 at Ls %.1f; "
+           "coupled run from Ls %.1f\n", c->c_spinup, c->c_rtol * c->c_spin_tol, c->cphys.atol * c->c_spin_tol,
+           c->c_spin_tol > 1 ? " (climate.spinup_tol_factor)" : "", c->depth, vmax, ls_vmax, ls0);
   S->t_offset = c->c_spinup * Y;
   if (!st) st = saren_vsource_climate(&S->src, S->clim, c->depth, c->rh_min, c->c_sample_sols * SAREN_MARS_SOL_S,
                                       t_c + c->sols * SAREN_MARS_SOL_S, err);

@@ -10,6 +10,7 @@
 #include "saren/coupling.h"
 #include "saren/site.h"
 #include "saren/slope_dem.h"
+#include "cli.h"
 #include "climate_keys.h"
 
 typedef struct season_cfg {
@@ -17,7 +18,7 @@ typedef struct season_cfg {
   char site[SAREN_STR_MAX], site_file[SAREN_STR_MAX], observations[SAREN_STR_MAX];
   int source; /* 0 climate, 1 file, 2 ramp */
   int c_forcing, c_layers, c_spinup;
-  double c_rtol, c_vinit, c_sample_sols;
+  double c_rtol, c_dry_tol, c_spin_tol, c_vinit, c_sample_sols;
   char climate_file[SAREN_STR_MAX], v_var[SAREN_STR_MAX], rh_var[SAREN_STR_MAX];
   double depth, start_ls, sols, output_sols, summary_sols;
   char table[SAREN_STR_MAX];
@@ -43,6 +44,9 @@ typedef struct season_cfg {
 void season_cfg_init(season_cfg *c);
 /* The key table pointing into *c; returns the number of keys. */
 int season_keys(season_cfg *c, saren_key *keys);
+/* climate.dry_tol_factor and climate.spinup_tol_factor times the tolerances against SAREN_CLIMATE_TOL_MAX:
+ * one error line (naming the key and where it was set) and 1, else 0 */
+int season_tol_check(const cli_args *a, const season_cfg *c, char *msg, size_t cap);
 
 typedef struct season_opts {
   int verbose;                 /* 1: progress and the spin-up line (saren season) */

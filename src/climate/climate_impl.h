@@ -87,6 +87,7 @@ struct saren_climate {
   SUNLinearSolver LS;
   int need_reinit;
   double tol_scale;   /* 1, or def.switch_tol_factor until loose_until (reinit) */
+  double dry_scale;   /* 1, or def.dry_tol_factor while no layer holds a bridge (set at each reinit) */
   double loose_until; /* end of the loosened window after the last re-initialisation (0: none) */
   int cons_off;      /* constraints switched off for one stretch after a constraint failure */
   int nroots;        /* root slots in the full layout (col_roots, saren_climate_apply_roots) */

@@ -50,6 +50,7 @@ saren_climate_def saren_default_climate_def(void) {
   d.switch_tol_factor = 1.0; /* off; 1000 with the 120 s window: 0.46x the steps of a year of switches at the
                                 default's error over 10 sols (docs/climate-numerics.md, "Cost of a phase switch") */
   d.switch_tol_window = 120.0;
+  d.dry_tol_factor = 1.0; /* off (docs/climate-numerics.md, "Looser tolerances while dry") */
   d.flat_column = 1;
   d.tangent_roots = 1;
   /* a tenth of CVODE's 0.1: the corrector, which is also the local error estimate, is converged
@@ -358,22 +359,33 @@ static void band_widths(const saren_climate *c, int *mu, int *ml) {
 
 
 /* CVODE's weights 1/(rtol |y| + atol), with both tolerances times c->tol_scale on the water
- * unknown of each layer (m; rho with kinetic exchange) and the CO2 frost masses (only with
- * def.switch_tol_factor > 1; otherwise CVodeSVtolerances, the same weights at scale 1). The
- * water sets the steps after a switch; T at the strict tolerances keeps its error at the
- * default's order (docs/climate-numerics.md, "Cost of a phase switch") */
+ * unknown of each layer (m; rho with kinetic exchange) and the CO2 frost masses (def.switch_tol_factor
+ * > 1), and times c->dry_scale on every unknown while no layer holds a bridge (def.dry_tol_factor > 1);
+ * otherwise CVodeSVtolerances, the same weights at scale 1. The water sets the steps after a switch;
+ * T at the strict tolerances keeps its error at the default's order (docs/climate-numerics.md, "Cost
+ * of a phase switch" and "Looser tolerances while dry") */
 static int ewt_scaled(N_Vector y, N_Vector ewt, void *user) {
   const saren_climate *c = user;
-  const double *yy = N_VGetArrayPointer(y), *a = N_VGetArrayPointer(c->atolv), s = c->tol_scale, rt = c->def.rtol * s;
+  const double *yy = N_VGetArrayPointer(y), *a = N_VGetArrayPointer(c->atolv), d = c->dry_scale, s = c->tol_scale * d;
+  const double rt = c->def.rtol * s, rd = c->def.rtol * d;
   const int nl = c->N * c->nv;
   double *w = N_VGetArrayPointer(ewt);
   for (int i = 0; i < c->n; i++) {
     int loose = i >= nl || i % c->nv == IM;
-    double tol = loose ? rt * fabs(yy[i]) + s * a[i] : c->def.rtol * fabs(yy[i]) + a[i];
+    double tol = loose ? rt * fabs(yy[i]) + s * a[i] : rd * fabs(yy[i]) + d * a[i];
     if (!(tol > 0)) return -1;
     w[i] = 1.0 / tol;
   }
   return 0;
+}
+
+/* def.dry_tol_factor while every layer is dry (no liquid or frozen bridge), else 1 */
+static void set_dry_scale(saren_climate *c) {
+  c->dry_scale = 1.0;
+  if (!(c->def.dry_tol_factor > 1.0)) return;
+  for (int j = 0; j < c->N; j++)
+    if (!saren_phase_is_dry(c->phase[j])) return;
+  c->dry_scale = c->def.dry_tol_factor;
 }
 
 saren_status cv_setup(saren_climate *c, saren_error *err) {
@@ -416,7 +428,8 @@ saren_status cv_setup(saren_climate *c, saren_error *err) {
   CV_CHECK(CVodeSVtolerances(c->cv, c->def.rtol, c->atolv));
   c->tol_scale = 1.0;
   c->loose_until = 0.0;
-  if (c->def.switch_tol_factor > 1.0) CV_CHECK(CVodeWFtolerances(c->cv, ewt_scaled));
+  set_dry_scale(c);
+  if (c->def.switch_tol_factor > 1.0 || c->def.dry_tol_factor > 1.0) CV_CHECK(CVodeWFtolerances(c->cv, ewt_scaled));
   CV_CHECK(CVodeSetConstraints(c->cv, any_cons ? c->cons : NULL));
   CV_CHECK(CVodeSetMaxNumSteps(c->cv, c->def.max_steps));
   CV_CHECK(CVodeSetMaxErrTestFails(c->cv, 20));
@@ -510,9 +523,11 @@ saren_climate *saren_climate_create_custom(const col_params *p, const saren_clim
   const char *bad = NULL;
   /* above 1e-2 the water's error allowed by the tolerances exceeds the pore vapour itself
    * (rtol = atol = 0.1 gave RH from -6.5 to 31): refused */
-  if (!(def->rtol > 0 && def->rtol <= 1e-2)) bad = "rtol must be in (0, 0.01]";
-  else if (!(def->atol > 0 && def->atol <= 1e-2)) bad = "atol must be in (0, 0.01]";
+  if (!(def->rtol > 0 && def->rtol <= SAREN_CLIMATE_TOL_MAX)) bad = "rtol must be in (0, 0.01]";
+  else if (!(def->atol > 0 && def->atol <= SAREN_CLIMATE_TOL_MAX)) bad = "atol must be in (0, 0.01]";
   else if (!(def->nonlin_coef > 0 && def->nonlin_coef <= 1)) bad = "nonlin_coef must be in (0, 1]";
+  else if (!(def->dry_tol_factor >= 1 && def->dry_tol_factor * fmax(def->rtol, def->atol) <= SAREN_CLIMATE_TOL_MAX))
+    bad = "dry_tol_factor must be >= 1 and keep rtol and atol times it <= 0.01";
   else if (!(p->porosity > 0 && p->porosity < 1)) bad = "porosity must be in (0, 1)";
   else if (!(p->grain_diameter > 0)) bad = "grain_diameter must be > 0";
   else if (!(p->tortuosity >= 1)) bad = "tortuosity must be >= 1";
@@ -705,6 +720,7 @@ static int set_constraint_mask(saren_climate *c) {
 #define CLAMP_ROUNDING 1.0
 static void clamp_w(saren_climate *c, int restart) {
   const double *k = N_VGetArrayPointer(c->cons), *a = N_VGetArrayPointer(c->atolv);
+  const double scale = c->dry_scale * c->tol_scale; /* the stretch just integrated had these tolerances */
   for (int i = 0; i < c->n; i++) {
     if (k[i] == 0.0 || c->y[i] >= 0) continue;
     if (!c->eq && i % c->nv == IW) c->y[i] = 0;
@@ -712,7 +728,7 @@ static void clamp_w(saren_climate *c, int restart) {
      * at every output it broke the closed column's conservation, 6e-6 relative over 30
      * sols); at outputs only rounding (-1e-30 kg m^-3 seen at thermal inertia 30, 1e-9 of
      * the tolerance at most) */
-    else if (c->y[i] > -(restart ? CLAMP_ROUNDING : 1e-9) * a[i]) c->y[i] = 0;
+    else if (c->y[i] > -(restart ? CLAMP_ROUNDING * scale : 1e-9) * a[i]) c->y[i] = 0;
   }
 }
 
@@ -786,6 +802,7 @@ static saren_status reinit(saren_climate *c, saren_error *err) {
   if (!c->cons_off) CV_CHECK(CVodeSetConstraints(c->cv, any ? c->cons : NULL));
   /* CVODE's own first step (CVodeSetInitStep with the last step or 0.1-10 s was tried:
    * no gain, docs/climate-numerics.md) */
+  set_dry_scale(c); /* the phases may have changed */
   CV_CHECK(CVodeReInit(c->cv, c->t, c->yv));
   c->jac_step = -1; /* the step count starts again: the next Jacobian is fresh anyway */
   if (root_init(c, err) != SAREN_OK) return err ? err->status : SAREN_ESOLVER; /* the phases may have changed */

@@ -12,6 +12,10 @@
 void saren_year_record_free(saren_year_record *r) {
   free(r->v1);
   free(r->v5);
+  free(r->t1);
+  free(r->t5);
+  free(r->rh1);
+  free(r->rh5);
   free(r->q1);
   free(r->q5);
   free(r->dry1.ls);
@@ -37,13 +41,21 @@ int saren_year_record_alloc(saren_year_record *rec, int n) {
   rec->v1 = calloc((size_t)n + 1, sizeof(double));
   rec->v5 = calloc((size_t)n + 1, sizeof(double));
   rec->q1 = calloc((size_t)n + 1, 1);
+  rec->t1 = calloc((size_t)n + 1, sizeof(double));
+  rec->t5 = calloc((size_t)n + 1, sizeof(double));
+  rec->rh1 = calloc((size_t)n + 1, sizeof(double));
+  rec->rh5 = calloc((size_t)n + 1, sizeof(double));
   rec->q5 = calloc((size_t)n + 1, 1);
-  return !rec->v1 || !rec->v5 || !rec->q1 || !rec->q5;
+  return !rec->v1 || !rec->v5 || !rec->t1 || !rec->t5 || !rec->rh1 || !rec->rh5 || !rec->q1 || !rec->q5;
 }
 
 void saren_year_record_sample(saren_year_record *rec, int i, const saren_climate *c) {
   rec->v1[i] = saren_climate_volume_at_depth(c, 0.01);
   rec->v5[i] = saren_climate_volume_at_depth(c, 0.05);
+  rec->t1[i] = saren_climate_temperature_at_depth(c, 0.01);
+  rec->t5[i] = saren_climate_temperature_at_depth(c, 0.05);
+  rec->rh1[i] = saren_climate_rh_at_depth(c, 0.01);
+  rec->rh5[i] = saren_climate_rh_at_depth(c, 0.05);
   rec->q1[i] = (signed char)saren_climate_phase_at_depth(c, 0.01);
   rec->q5[i] = (signed char)saren_climate_phase_at_depth(c, 0.05);
 }
@@ -168,6 +180,21 @@ static void v_errors(const double *v, const double *vr, const signed char *q, co
   *off = no;
 }
 
+/* RH below this (w.r.t. ice) is left out of the relative RH error: a cold, dry layer's RH is
+ * far from any phase boundary and its relative error would be that of a vanishing number */
+#define RH_ERROR_FLOOR 1e-3
+
+/* max |a - b| over n samples, and (rel) max |a - b| / |b| over the samples with |b| > floor */
+static double max_diff(const double *a, const double *b, int n, int rel, double floor) {
+  double e = 0;
+  for (int i = 0; i < n; i++) {
+    if (rel && !(fabs(b[i]) > floor)) continue;
+    double d = fabs(a[i] - b[i]) / (rel ? fabs(b[i]) : 1.0);
+    e = fmax(e, d);
+  }
+  return e;
+}
+
 saren_climate_errors saren_climate_compare(const saren_year_record *rec, const saren_year_record *ref) {
   saren_climate_errors r;
   memset(&r, 0, sizeof r);
@@ -176,6 +203,10 @@ saren_climate_errors saren_climate_compare(const saren_year_record *rec, const s
   v_errors(rec->v5, ref->v5, rec->q5, ref->q5, n, &r.vmax5, &r.v5, &r.v5_same, &r.straddle5, &r.off5);
   r.ls_dry = fmax(pair_events(&rec->dry1, &ref->dry1, &r.unmatched), pair_events(&rec->dry5, &ref->dry5, &r.unmatched));
   r.ls_wet = fmax(pair_events(&rec->wet1, &ref->wet1, &r.unmatched), pair_events(&rec->wet5, &ref->wet5, &r.unmatched));
+  r.t1 = max_diff(rec->t1, ref->t1, n, 0, 0);
+  r.t5 = max_diff(rec->t5, ref->t5, n, 0, 0);
+  r.rh1 = max_diff(rec->rh1, ref->rh1, n, 1, RH_ERROR_FLOOR);
+  r.rh5 = max_diff(rec->rh5, ref->rh5, n, 1, RH_ERROR_FLOOR);
   return r;
 }
 

@@ -13,6 +13,7 @@ saren_test(test_climate_linalg test_climate_linalg.c)
 saren_test(test_climate_tangency test_climate_tangency.c)
 saren_test(test_climate_compare test_climate_compare.c)
 saren_test(test_climate_switch_tol test_climate_switch_tol.c)
+saren_test(test_climate_loose_tol test_climate_loose_tol.c)
 # the Phoenix adsorption benchmark (docs/regolith-water.md): built, not run by ctest
 add_executable(bench_phoenix_ads bench_phoenix_ads.c)
 target_link_libraries(bench_phoenix_ads PRIVATE saren)

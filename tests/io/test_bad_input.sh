@@ -153,6 +153,18 @@ refused "compare: run.vtk_every is not a key" "unknown key 'run.vtk_every'" comp
 refused "ensemble: run.vtk_every is not a key" "unknown key 'run.vtk_every'" ensemble runs/ensemble_palikir.ini \
   run.vtk_every=5 ensemble.output="$d/out.nc"
 
+# tolerance factors that would take rtol or atol above 0.01 (the column refuses that)
+refused "season: climate.dry_tol_factor too large" "override 'climate.dry_tol_factor=1e5': key 'climate.dry_tol_factor'" \
+  season runs/season_palikir.ini climate.dry_tol_factor=1e5 "$o"
+refused "season: climate.spinup_tol_factor too large" "key 'climate.spinup_tol_factor': 20000 times rtol" \
+  season runs/season_palikir.ini climate.spinup_tol_factor=20000 "$o"
+refused "season: climate.rtol above 0.01" "key 'climate.rtol': 0.05 is outside" season runs/season_palikir.ini \
+  climate.rtol=0.05 "$o"
+refused "climate: run.dry_tol_factor too large" "key 'run.dry_tol_factor'" climate climate/palikir.ini \
+  run.dry_tol_factor=1e5 "$o"
+refused "ensemble: climate.spinup_tol_factor too large" "key 'climate.spinup_tol_factor'" ensemble \
+  runs/ensemble_palikir.ini climate.spinup_tol_factor=1e5 ensemble.output="$d/out.nc"
+
 # 9. numbers and quotes
 refused "hex float refused" "hexadecimal" repose world.gravity=0x1p1 "$o"
 refused "underflow to 0 refused" "range of a double" repose world.gravity=1e-400 "$o"
