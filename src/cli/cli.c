@@ -81,6 +81,17 @@ int cli_tol_factor_check(const cli_args *a, const char *key, double factor, doub
   return 1;
 }
 
+int cli_tol_factor_phases(const cli_args *a, const char *key, double factor, int pore_ice, int adsorption, char *msg,
+                          size_t cap) {
+  if (!(factor > 1) || (!pore_ice && !adsorption)) return 0;
+  char where[SAREN_STR_MAX + 64];
+  cli_key_origin(a, key, where, sizeof where);
+  snprintf(msg, cap, "%s: key '%s': %g is not for a column with %s (not checked there; a spin-up at 100x failed "
+           "with CV_TOO_MUCH_WORK in 3 of 8 study members): use 1 (docs/climate-numerics.md)", where, key, factor,
+           pore_ice ? "pore ice (ice.pore_ice = 1)" : "adsorbed water (adsorption.enabled = 1)");
+  return 1;
+}
+
 void cli_help(const cli_args *a, const char *synopsis, const char *description, const saren_key *keys, int nkeys) {
   printf("usage: saren %s %s\n\n%s\n", a->cmd, synopsis, description);
   printf("\noptions: --help; --quiet (no progress lines on stderr; off a terminal they come every\n"

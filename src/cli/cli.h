@@ -43,6 +43,10 @@ void cli_key_origin(const cli_args *a, const char *key, char *where, size_t cap)
  * (naming KEY and where it was set) into msg, returns 1; else 0 */
 int cli_tol_factor_check(const cli_args *a, const char *key, double factor, double rtol, double atol, char *msg,
                          size_t cap);
+/* A tolerance factor KEY > 1 on a column with pore ice or adsorbed water (where it is not checked):
+ * the error line into msg, returns 1; else 0 */
+int cli_tol_factor_phases(const cli_args *a, const char *key, double factor, int pore_ice, int adsorption, char *msg,
+                          size_t cap);
 
 /* Print usage + keys for --help. */
 void cli_help(const cli_args *a, const char *synopsis, const char *description, const saren_key *keys, int nkeys);

@@ -584,7 +584,8 @@ int cmd_climate(const cli_args *a) {
   if (!a->config) return cli_error(a, "needs a site file: saren climate climate/SITE.ini [section.key=value ...]");
   if (cli_load(a, keys, nk)) return 1;
   char tmsg[SAREN_STR_MAX + 256];
-  if (cli_tol_factor_check(a, "run.dry_tol_factor", o.def.dry_tol_factor, o.def.rtol, o.def.atol, tmsg, sizeof tmsg)) {
+  if (cli_tol_factor_check(a, "run.dry_tol_factor", o.def.dry_tol_factor, o.def.rtol, o.def.atol, tmsg, sizeof tmsg) ||
+      cli_tol_factor_phases(a, "run.dry_tol_factor", o.def.dry_tol_factor, o.def.pore_ice, o.def.adsorption, tmsg, sizeof tmsg)) {
     saren_site_free(&o.site);
     return cli_error(a, tmsg);
   }
@@ -675,7 +676,9 @@ int bench_climate(const cli_args *args) {
   if (cli_load(&a2, keys, nk)) return 1;
   char tmsg[SAREN_STR_MAX + 256];
   if (cli_tol_factor_check(&a2, "run.dry_tol_factor", o.def.dry_tol_factor, o.def.rtol, o.def.atol, tmsg, sizeof tmsg) ||
-      cli_tol_factor_check(&a2, "bench.spinup_factor", o.bench_spinup_factor, o.def.rtol, o.def.atol, tmsg, sizeof tmsg)) {
+      cli_tol_factor_check(&a2, "bench.spinup_factor", o.bench_spinup_factor, o.def.rtol, o.def.atol, tmsg, sizeof tmsg) ||
+      cli_tol_factor_phases(&a2, "run.dry_tol_factor", o.def.dry_tol_factor, o.def.pore_ice, o.def.adsorption, tmsg, sizeof tmsg) ||
+      cli_tol_factor_phases(&a2, "bench.spinup_factor", o.bench_spinup_factor, o.def.pore_ice, o.def.adsorption, tmsg, sizeof tmsg)) {
     saren_site_free(&o.site);
     return cli_error(a, tmsg);
   }

@@ -58,8 +58,11 @@ void season_cfg_init(season_cfg *c) {
 }
 
 int season_tol_check(const cli_args *a, const season_cfg *c, char *msg, size_t cap) {
+  const int ice = c->cphys.pore_ice, ads = c->cphys.adsorption;
   return cli_tol_factor_check(a, "climate.dry_tol_factor", c->c_dry_tol, c->c_rtol, c->cphys.atol, msg, cap) ||
-         cli_tol_factor_check(a, "climate.spinup_tol_factor", c->c_spin_tol, c->c_rtol, c->cphys.atol, msg, cap);
+         cli_tol_factor_check(a, "climate.spinup_tol_factor", c->c_spin_tol, c->c_rtol, c->cphys.atol, msg, cap) ||
+         cli_tol_factor_phases(a, "climate.dry_tol_factor", c->c_dry_tol, ice, ads, msg, cap) ||
+         cli_tol_factor_phases(a, "climate.spinup_tol_factor", c->c_spin_tol, ice, ads, msg, cap);
 }
 
 int season_keys(season_cfg *c, saren_key *out) {

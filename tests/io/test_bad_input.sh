@@ -162,6 +162,10 @@ refused "season: climate.rtol above 0.01" "key 'climate.rtol': 0.05 is outside" 
   climate.rtol=0.05 "$o"
 refused "climate: run.dry_tol_factor too large" "key 'run.dry_tol_factor'" climate climate/palikir.ini \
   run.dry_tol_factor=1e5 "$o"
+refused "season: climate.spinup_tol_factor with pore ice" "key 'climate.spinup_tol_factor': 100 is not for a column with pore ice" \
+  season runs/season_palikir.ini climate.spinup_tol_factor=100 ice.pore_ice=1 bridge.source=ice "$o"
+refused "climate: run.dry_tol_factor with adsorbed water" "key 'run.dry_tol_factor': 10 is not for a column with adsorbed" \
+  climate climate/palikir.ini run.dry_tol_factor=10 adsorption.enabled=1 "$o"
 refused "ensemble: climate.spinup_tol_factor too large" "key 'climate.spinup_tol_factor'" ensemble \
   runs/ensemble_palikir.ini climate.spinup_tol_factor=1e5 ensemble.output="$d/out.nc"
 
