@@ -86,6 +86,7 @@ typedef struct saren_slope_dem_def {
   saren_list profile_x, profile_z; /* site bedrock profile [m] (as saren_slope_def) */
   double gravity;          /* [m s^-2]; 3.7 Mars */
   double tc_per_dt;        /* t_c / dt; 50 (docs/model.md §1) */
+  double skin;             /* neighbour-list skin [d_mean]; 0.6; 0: the world's default, 0.2 of the largest radius */
   int grains;              /* mobile grains (target; exact unless the profile is too short); 3000 */
   double layers;           /* sand thickness in grains (generated columns); 4 */
   double mean_diameter;    /* [m]; 250e-6 (paper Fig. 2) */

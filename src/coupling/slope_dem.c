@@ -63,6 +63,7 @@ void saren_slope_dem_def_default(saren_slope_dem_def *d) {
   d->h_cover = sd.h_cover;
   d->gravity = 3.7;            /* Mars (paper §4) */
   d->tc_per_dt = 50.0;         /* docs/model.md §1 */
+  d->skin = 0.6;               /* docs/season.md "The 3000-grain year": the same bits as 0.2 r_max, 0.63x the CPU */
   d->grains = 3000;            /* a strip of ~3000 grains */
   d->layers = 4.0;             /* assumption: a few grains of loose sand over the bed */
   d->mean_diameter = 250e-6;   /* paper Fig. 2 */
@@ -100,6 +101,7 @@ int saren_slope_dem_keys(saren_slope_dem_def *d, saren_key *k) {
   K("dem.gravity", SAREN_KEY_DOUBLE, &d->gravity, 1e-3, 100, "m s-2", "gravity (3.7 Mars)");
   K("dem.k", SAREN_KEY_DOUBLE, &d->world.k, 1e-6, 1e12, "N m-1", "normal stiffness (repose default 10, docs/performance.md)");
   K("dem.tc_per_dt", SAREN_KEY_DOUBLE, &d->tc_per_dt, 2, 1e6, "", "t_c / dt (docs/model.md §1: 50)");
+  K("dem.skin", SAREN_KEY_DOUBLE, &d->skin, 0, 10, "d_mean", "neighbour-list skin: the pair list is rebuilt when a grain has moved half of it; changes the cost, not the result (0: 0.2 of the largest radius; docs/season.md)");
   K("dem.mu", SAREN_KEY_DOUBLE, &d->world.mu, 0, 10, "", "sliding friction (paper §3.3: 0.6)");
   K("dem.mu_r", SAREN_KEY_DOUBLE, &d->world.mu_r, 0, 10, "", "rolling friction (0.1: 30 deg dry, docs/repose.md; paper Table 1: 0.075)");
   K("dem.cell_grains", SAREN_KEY_DOUBLE, &d->cell_grains, 0.5, 100, "d_mean", "output cell width");
@@ -581,6 +583,7 @@ static saren_status dem_alloc(saren_slope_dem *s, const dem_profile *p, int *nce
   wd.gravity_x = 0.0;
   wd.gravity_y = -d->gravity;
   wd.dt_fraction = 1.0 / d->tc_per_dt;
+  if (d->skin > 0) wd.skin = d->skin * s->dmean;
   wd.bridge_volume = d->v_wet;
   wd.sleep_speed = d->sleep_speed * sqrt(s->g * s->dmean);
   wd.sleep_time = d->sleep_time * sqrt(s->dmean / s->g);

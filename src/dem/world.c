@@ -513,6 +513,17 @@ static void apply_domain(saren_world *w) {
   free(rm);
 }
 
+/* A moving grain outside the domain (only moving grains can leave it) */
+static int awake_outside(const saren_world *w) {
+  if (!w->has_domain) return 0;
+  for (int a = 0; a < w->nawake; a++) {
+    const int i = w->awake[a];
+    const double x = w->x[i], y = w->y[i];
+    if (!(x >= w->dxmin && x <= w->dxmax && y >= w->dymin && y <= w->dymax)) return 1;
+  }
+  return 0;
+}
+
 /* No grain can move and no list rebuild is pending: a step would change only the
  * clock and the counters (a pass skips every pair, however stale active[] is),
  * and no observer is due to see the steps. Depends on the saved state only. */
@@ -596,6 +607,12 @@ saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err) {
       break;
     }
     kick_drift(w, hdt, dt);
+    /* a grain that left the domain goes at once, not at the next list rebuild: what the
+     * strip does must not depend on the neighbour skin (the pair list is renumbered) */
+    if (awake_outside(w)) {
+      apply_domain(w);
+      saren_dem_refresh_awake(w);
+    }
     if (w->need_rebuild || saren_dem_needs_rebuild(w)) {
       apply_domain(w);
       saren_status st = saren_dem_build_pairs(w, err);

@@ -10,6 +10,7 @@ set -u
 saren=$1; mk=$2; cf=$3
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
 fail=0
+py=/usr/bin/python3; [ -x "$py" ] || py=python3
 check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=$((fail+1)); fi; }
 att() { ncdump -h "$out" | sed -n "s/^[[:space:]]*:$1 = \([-0-9.e+]*\).*/\1/p"; }
 "$mk" "$d/table.nc" || { echo "FAIL make_table"; exit 1; }
@@ -40,6 +41,17 @@ check "V beyond the Willett range refused in one line, no output" \
   dem.v_cap=true run.output="$d/w1.nc" > "$d/w1.log" 2>&1; rcw1=$?
 check "dem.v_cap: the same run completes, V held at the Willett limit (summary)" \
   "[ $rcw1 -eq 0 ] && [ -f '$d/w1.nc' ] && grep -q 'V held at the Willett limit (V/R^3 = 0.000999, dem.v_cap) for [1-9]' '$d/w1.log'"
+# the neighbour-list skin changes when the pair list is rebuilt, never a force: the same
+# season with the world's own skin (0.2 r_max, dem.skin=0) gives the same numbers bit for bit
+"$saren" season runs/season_ramp_dem.ini calibration.table="$d/table.nc" dem.grains=100 season.sols=300 coupling.v_frac=0.2 \
+  dem.skin=0 run.output="$d/skin0.nc" > "$d/skin0.log" 2>&1
+check "dem.skin=0 (0.2 r_max) against the default 0.6 d: every variable bit for bit" \
+  "'$py' -c \"
+import sys, netCDF4, numpy as np
+a, b = netCDF4.Dataset('$out'), netCDF4.Dataset('$d/skin0.nc')
+bad = [v for v in a.variables if not np.array_equal(np.ma.filled(a[v][:], -1), np.ma.filled(b[v][:], -1), equal_nan=a[v].dtype.kind == 'f')]
+print('differ:', bad)
+sys.exit(1 if bad or len(a.variables) < 5 else 0)\""
 check "dem.layers = 0 refused, naming the key, no output" "[ $rc2 -ne 0 ] && grep -q 'dem.layers' '$d/log2' && [ ! -e '$d/bad.nc' ]"
 echo "$fail failed"
 [ $fail -eq 0 ]
