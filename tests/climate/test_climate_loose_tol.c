@@ -17,6 +17,7 @@
  * after the strict spin-up, at every layer (the spin-up's own change over its second year is
  * 0.007 K at the bottom). */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -127,13 +128,23 @@ static void dry_case(void) {
   saren_site_free(&site);
 }
 
+/* Palikir with a salt of deliquescence RH `drh` (ERH 0.08, eutectic 198 K: the sweep's salt) */
+static int load_salt_site(const char *drh, saren_site *site) {
+  saren_error err = {0};
+  char d1[32], d2[32];
+  snprintf(d1, sizeof d1, "salt.drh1=%s", drh);
+  snprintf(d2, sizeof d2, "salt.drh2=%s", drh);
+  char *ov[] = {d1, d2, "salt.erh=0.08", "salt.eutectic=198"};
+  int ok = saren_site_load("climate/palikir.ini", 4, ov, site, &err) == SAREN_OK;
+  CHECK(ok, "palikir with DRH %s loads (%s)", drh, err.msg);
+  return ok ? 0 : 1;
+}
+
 /* bridges in some layer at every moment (the sweep's low-DRH salt from the cold start at Ls 0):
  * the factor never applies, and the run is the default's bit for bit */
 static void wet_case(void) {
-  saren_error err = {0};
   saren_site site;
-  char *ov[] = {"salt.drh1=0.17", "salt.drh2=0.17", "salt.erh=0.08", "salt.eutectic=198"};
-  CHECK(saren_site_load("climate/palikir.ini", 4, ov, &site, &err) == SAREN_OK, "palikir loads (%s)", err.msg);
+  if (load_salt_site("0.17", &site)) return;
   run_out loose = {0}, def = {0};
   int bad = run(&site, 10.0, 1e-7, 1e-6, 3, &loose) | run(&site, 1.0, 1e-7, 1e-6, 3, &def);
   if (!bad) {
@@ -151,10 +162,8 @@ static void wet_case(void) {
  * form and dry every sol): the scale follows the phases; the switches and final phases are the
  * reference's */
 static void mixed_case(void) {
-  saren_error err = {0};
   saren_site site;
-  char *ov[] = {"salt.drh1=0.36", "salt.drh2=0.36", "salt.erh=0.08", "salt.eutectic=198"};
-  CHECK(saren_site_load("climate/palikir.ini", 4, ov, &site, &err) == SAREN_OK, "palikir loads (%s)", err.msg);
+  if (load_salt_site("0.36", &site)) return;
   run_out loose = {0}, ref = {0}, def = {0};
   int bad = run(&site, 10.0, 1e-7, 1e-6, 3, &loose) | run(&site, 1.0, 1e-9, 1e-10, 3, &ref) | run(&site, 1.0, 1e-7, 1e-6, 3, &def);
   if (!bad) {
