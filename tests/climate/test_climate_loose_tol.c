@@ -169,8 +169,8 @@ static void mixed_case(void) {
   if (!bad) {
     int dp = 0, dp0 = 0, dd = 0;
     for (int j = 0; j < loose.N; j++) dp += loose.ph[j] != ref.ph[j], dp0 += def.ph[j] != ref.ph[j], dd += loose.ph[j] != def.ph[j];
-    printf("dry and wet, 3 sols: factor 10 %ld steps, %ld switches (reference %ld, default %ld, %ld steps); %d dry and %d wet samples; phases differing from the reference's %d (default %d)\n",
-           loose.st.steps, loose.st.phase_switches, ref.st.phase_switches, def.st.phase_switches, def.st.steps, loose.dry_samples, loose.wet_samples, dp, dp0);
+    printf("dry and wet, 3 sols: factor 10 %ld steps, %ld switches (reference %ld, default %ld, %ld steps); %d dry and "
+           "%d wet samples; phases differing from the reference's %d (default %d)\n", loose.st.steps, loose.st.phase_switches, ref.st.phase_switches, def.st.phase_switches, def.st.steps, loose.dry_samples, loose.wet_samples, dp, dp0);
     CHECK(loose.dry_samples > 0 && loose.wet_samples > 0 && loose.scale_wrong == 0,
           "the scale follows the phases at every sample (%d dry, %d wet, %d wrong)", loose.dry_samples, loose.wet_samples,
           loose.scale_wrong);
@@ -183,6 +183,7 @@ static void mixed_case(void) {
   }
   run_free(&loose);
   run_free(&ref);
+  run_free(&def);
   saren_site_free(&site);
 }
 
