@@ -513,17 +513,6 @@ static void apply_domain(saren_world *w) {
   free(rm);
 }
 
-/* A moving grain outside the domain (only moving grains can leave it) */
-static int awake_outside(const saren_world *w) {
-  if (!w->has_domain) return 0;
-  for (int a = 0; a < w->nawake; a++) {
-    const int i = w->awake[a];
-    const double x = w->x[i], y = w->y[i];
-    if (!(x >= w->dxmin && x <= w->dxmax && y >= w->dymin && y <= w->dymax)) return 1;
-  }
-  return 0;
-}
-
 /* No grain can move and no list rebuild is pending: a step would change only the
  * clock and the counters (a pass skips every pair, however stale active[] is),
  * and no observer is due to see the steps. Depends on the saved state only. */
@@ -544,8 +533,11 @@ static void fast_forward(saren_world *w, long nsteps) {
 }
 
 /* Half kick of the moving grains (forces and gravity), then drift. */
-static void kick_drift(saren_world *w, double hdt, double dt) {
+/* First half kick and drift of the moving grains; returns 1 when one of them has left the
+ * domain (only moving grains can) */
+static int kick_drift(saren_world *w, double hdt, double dt) {
   const double gx = w->def.gravity_x, gy = w->def.gravity_y;
+  int out = 0;
   for (int a = 0; a < w->nawake; a++) {
     const int i = w->awake[a];
     w->vx[i] += hdt * (w->fx[i] * w->inv_m[i] + gx);
@@ -553,7 +545,9 @@ static void kick_drift(saren_world *w, double hdt, double dt) {
     w->w[i] += hdt * w->tq[i] * w->inv_i[i];
     w->x[i] += dt * w->vx[i];
     w->y[i] += dt * w->vy[i];
+    out |= !(w->x[i] >= w->dxmin && w->x[i] <= w->dxmax && w->y[i] >= w->dymin && w->y[i] <= w->dymax);
   }
+  return out && w->has_domain;
 }
 
 /* Second half kick of the moving grains; kinetic energy and speed bookkeeping;
@@ -606,10 +600,9 @@ saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err) {
       fast_forward(w, nsteps - s);
       break;
     }
-    kick_drift(w, hdt, dt);
     /* a grain that left the domain goes at once, not at the next list rebuild: what the
      * strip does must not depend on the neighbour skin (the pair list is renumbered) */
-    if (awake_outside(w)) {
+    if (kick_drift(w, hdt, dt)) {
       apply_domain(w);
       saren_dem_refresh_awake(w);
     }
