@@ -131,7 +131,7 @@ typedef struct saren_climate_def {
                              sunset); 1: off (docs/climate-numerics.md, "Cost of a phase switch") */
   double switch_tol_window; /* [s] (120) */
   double dry_tol_factor;  /* rtol and atol of every unknown times this while no layer holds a bridge (every phase
-                             ABSENT or RESIDUE); 1: off (docs/climate-numerics.md, "Looser tolerances while dry") */
+                             ABSENT or RESIDUE); 1: off (docs/climate-numerics.md, "Looser tolerances while dry, and a looser spin-up") */
   int flat_column;        /* 1: a flat column beside the slope gives the terrain IR (docs/model.md §2); 0: T_flat = T_slope */
   double t_start;         /* model time of the initial state [s] (0: Ls = 0, midnight) */
   double t_init;          /* initial temperature [K]; NaN: annual-mean radiative equilibrium */

@@ -50,7 +50,7 @@ saren_climate_def saren_default_climate_def(void) {
   d.switch_tol_factor = 1.0; /* off; 1000 with the 120 s window: 0.46x the steps of a year of switches at the
                                 default's error over 10 sols (docs/climate-numerics.md, "Cost of a phase switch") */
   d.switch_tol_window = 120.0;
-  d.dry_tol_factor = 1.0; /* off (docs/climate-numerics.md, "Looser tolerances while dry") */
+  d.dry_tol_factor = 1.0; /* off (docs/climate-numerics.md, "Looser tolerances while dry, and a looser spin-up") */
   d.flat_column = 1;
   d.tangent_roots = 1;
   /* a tenth of CVODE's 0.1: the corrector, which is also the local error estimate, is converged
@@ -363,7 +363,7 @@ static void band_widths(const saren_climate *c, int *mu, int *ml) {
  * > 1), and times c->dry_scale on every unknown while no layer holds a bridge (def.dry_tol_factor > 1);
  * otherwise CVodeSVtolerances, the same weights at scale 1. The water sets the steps after a switch;
  * T at the strict tolerances keeps its error at the default's order (docs/climate-numerics.md, "Cost
- * of a phase switch" and "Looser tolerances while dry") */
+ * of a phase switch" and "Looser tolerances while dry, and a looser spin-up") */
 static int ewt_scaled(N_Vector y, N_Vector ewt, void *user) {
   const saren_climate *c = user;
   const double *yy = N_VGetArrayPointer(y), *a = N_VGetArrayPointer(c->atolv), d = c->dry_scale, s = c->tol_scale * d;
