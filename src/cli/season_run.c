@@ -44,6 +44,7 @@ void season_cfg_init(season_cfg *c) {
   c->c_rtol = cdef.rtol;
   c->c_dry_tol = cdef.dry_tol_factor;
   c->c_spin_tol = 1.0;
+  c->c_switch_tol = cdef.switch_tol_factor;
   c->c_spinup = rd.spinup_years;
   c->c_vinit = cdef.v_init;
   c->c_sample_sols = rd.sample_sols;
@@ -60,6 +61,7 @@ void season_cfg_init(season_cfg *c) {
 int season_tol_check(const cli_args *a, const season_cfg *c, char *msg, size_t cap) {
   const int ice = c->cphys.pore_ice, ads = c->cphys.adsorption;
   return cli_tol_factor_check(a, "climate.dry_tol_factor", c->c_dry_tol, c->c_rtol, c->cphys.atol, msg, cap) ||
+         cli_tol_factor_check(a, "climate.switch_tol_factor", c->c_switch_tol, c->c_rtol, c->cphys.atol, msg, cap) ||
          cli_tol_factor_check(a, "climate.spinup_tol_factor", c->c_spin_tol, c->c_rtol, c->cphys.atol, msg, cap) ||
          cli_tol_factor_phases(a, "climate.dry_tol_factor", c->c_dry_tol, ice, ads, msg, cap) ||
          cli_tol_factor_phases(a, "climate.spinup_tol_factor", c->c_spin_tol, ice, ads, msg, cap);
@@ -77,6 +79,7 @@ int season_keys(season_cfg *c, saren_key *out) {
       {"climate.rtol", SAREN_KEY_DOUBLE, &c->c_rtol, 1e-12, SAREN_CLIMATE_TOL_MAX, NULL, "", "source = climate: CVODE relative tolerance (docs/climate-numerics.md)", 0},
       {"climate.dry_tol_factor", SAREN_KEY_DOUBLE, &c->c_dry_tol, 1, 1e5, NULL, "", "source = climate: rtol and atol times this while no layer holds a bridge (1: off; docs/climate-numerics.md, \"Looser tolerances while dry, and a looser spin-up\")", 0},
       {"climate.spinup_tol_factor", SAREN_KEY_DOUBLE, &c->c_spin_tol, 1, 1e5, NULL, "", "source = climate: rtol and atol of the spin-up years times this (1: off; docs/climate-numerics.md, \"Looser tolerances while dry, and a looser spin-up\")", 0},
+      {"climate.switch_tol_factor", SAREN_KEY_DOUBLE, &c->c_switch_tol, 1, 1e4, NULL, "", "source = climate: the water's rtol and atol times this for 120 s after every CVODE re-initialisation, as saren climate's run.switch_tol_factor (1: off; docs/climate-numerics.md, \"Cost of a phase switch\")", 0},
       {"climate.spinup_years", SAREN_KEY_INT, &c->c_spinup, 0, 50, NULL, "Mars years", "source = climate: years integrated before the coupled run", 0},
       {"climate.v_init", SAREN_KEY_DOUBLE, &c->c_vinit, 0, 1e-12, NULL, "m^3", "source = climate: initial bridge volume in every layer", 0},
       {"climate.sample_sols", SAREN_KEY_DOUBLE, &c->c_sample_sols, 1e-4, 1, NULL, "sol", "source = climate: sub-step for the RH sol maxima and rising V", 0},
@@ -185,6 +188,7 @@ static saren_climate_def climate_def(const season_cfg *c, double t_start) {
   cdef.layers = c->c_layers;
   cdef.rtol = c->c_rtol;
   cdef.dry_tol_factor = c->c_dry_tol;
+  cdef.switch_tol_factor = c->c_switch_tol;
   cdef.v_init = c->c_vinit;
   cdef.t_start = t_start;
   return cdef;
@@ -236,8 +240,10 @@ static char *spin_key(const season_cfg *c, const season_opts *opt) {
   for (int i = 0; k && i <= opt->nsite_ov; i++) {
     char line[SAREN_STR_MAX + 256];
     int m = i < opt->nsite_ov ? snprintf(line, sizeof line, "\noverride %s", opt->site_ov[i])
-                              : snprintf(line, sizeof line, "\nclimate forcing=%d layers=%d rtol=%.17g v_init=%.17g spinup_years=%d dry_tol=%.17g spin_tol=%.17g",
-                                         c->c_forcing, c->c_layers, c->c_rtol, c->c_vinit, c->c_spinup, c->c_dry_tol, c->c_spin_tol);
+                              : snprintf(line, sizeof line, "\nclimate forcing=%d layers=%d rtol=%.17g v_init=%.17g spinup_years=%d dry_tol=%.17g spin_tol=%.17g "
+                                                "switch_tol=%.17g",
+                                         c->c_forcing, c->c_layers, c->c_rtol, c->c_vinit, c->c_spinup, c->c_dry_tol, c->c_spin_tol,
+                                         c->c_switch_tol);
     if (n + (size_t)m + 1 > cap) { char *t = realloc(k, cap = n + (size_t)m + 1024); if (!t) { free(k); return NULL; } k = t; }
     memcpy(k + n, line, (size_t)m);
     n += (size_t)m;

@@ -18,7 +18,7 @@ typedef struct season_cfg {
   char site[SAREN_STR_MAX], site_file[SAREN_STR_MAX], observations[SAREN_STR_MAX];
   int source; /* 0 climate, 1 file, 2 ramp */
   int c_forcing, c_layers, c_spinup;
-  double c_rtol, c_dry_tol, c_spin_tol, c_vinit, c_sample_sols;
+  double c_rtol, c_dry_tol, c_spin_tol, c_switch_tol, c_vinit, c_sample_sols;
   char climate_file[SAREN_STR_MAX], v_var[SAREN_STR_MAX], rh_var[SAREN_STR_MAX];
   double depth, start_ls, sols, output_sols, summary_sols;
   char table[SAREN_STR_MAX];
