@@ -689,8 +689,8 @@ int bench_climate(const cli_args *args) {
     saren_site_free(&o.site);
     return rc;
   }
-  double *y = NULL, *yr = NULL; /* yr, phr: the reference's start (the strict spin-up) */
-  signed char *ph = NULL, *phr = NULL;
+  double *y = NULL, *ys = NULL; /* y, ph: the strict spin-up's state; ys, phs: the timed years' start */
+  signed char *ph = NULL, *phs = NULL;
   int n = 0, rc = 0;
   saren_year_record ref;
   memset(&ref, 0, sizeof ref);
@@ -712,17 +712,16 @@ int bench_climate(const cli_args *args) {
   }
   if (o.bench_span > 0) printf("span: %d sols from Ls %.2f (a sol-mean year, then 10 diurnal sols)\n", o.bench_span, ls0);
   /* bench.spinup_factor: the timed years from a loosened spin-up year, the reference from the strict one */
-  yr = y;
-  phr = ph;
+  ys = y;
+  phs = ph;
   if (o.bench_spinup_factor > 1.0 && o.bench_span == 0) {
     saren_climate_def dl = d0;
     dl.rtol *= o.bench_spinup_factor;
     dl.atol *= o.bench_spinup_factor;
     clock_t c0 = clock();
-    if (saren_climate_spun_state(&o.site, &dl, &y, &ph, &n, &err)) {
-      y = yr;
-      ph = phr;
-      yr = NULL;
+    if (saren_climate_spun_state(&o.site, &dl, &ys, &phs, &n, &err)) {
+      ys = y;
+      phs = ph;
       rc = cli_error(a, err.msg);
       goto out;
     }
@@ -741,7 +740,7 @@ int bench_climate(const cli_args *args) {
   long bsteps = -1;
   for (int k = 0; k < o.bench_runs; k++) {
     saren_year_record_free(&rec);
-    if (saren_climate_run_span(&o.site, &o.def, t0, y, ph, dt, span, &rec, &err)) { rc = cli_error(a, err.msg); goto out; }
+    if (saren_climate_run_span(&o.site, &o.def, t0, ys, phs, dt, span, &rec, &err)) { rc = cli_error(a, err.msg); goto out; }
     walls[k] = rec.wall_s;
     cpus[k] = rec.cpu_s;
     printf("run %d: %.3f s wall, %.3f s cpu, %ld steps, %ld RHS, %ld Jacobian-RHS, %ld Jacobians, %ld error-test fails, %ld nonlinear fails, %ld phase switches, %ld re-inits (%ld at sunrise/sunset), %ld root returns\n",
@@ -751,7 +750,7 @@ int bench_climate(const cli_args *args) {
     fflush(stdout);
     if (!base) continue;
     saren_year_record_free(&brec);
-    if (saren_climate_run_span(&o.site, &db, t0, y, ph, dt, span, &brec, &err)) { rc = cli_error(a, err.msg); goto out; }
+    if (saren_climate_run_span(&o.site, &db, t0, ys, phs, dt, span, &brec, &err)) { rc = cli_error(a, err.msg); goto out; }
     bwalls[k] = brec.wall_s;
     bsteps = brec.stats.steps;
     for (int i = 0; i < rec.n_state && i < brec.n_state; i++)
@@ -785,7 +784,7 @@ int bench_climate(const cli_args *args) {
     dr.atol = o.bench_ref_rtol * 1e-1;
     dr.switch_tol_factor = 1.0; /* the reference keeps its tolerances after every switch */
     dr.dry_tol_factor = 1.0;    /* and while the column is dry */
-    if (saren_climate_run_span(&o.site, &dr, t0, yr, phr, dt, span, &ref, &err)) { rc = cli_error(a, err.msg); saren_year_record_free(&rec); goto out; }
+    if (saren_climate_run_span(&o.site, &dr, t0, y, ph, dt, span, &ref, &err)) { rc = cli_error(a, err.msg); saren_year_record_free(&rec); goto out; }
     saren_climate_errors e = saren_climate_compare(&rec, &ref);
     double m1 = e.vmax1, m5 = e.vmax5, a1 = m1 > 0 ? e.v1 * m1 : e.v1;
     printf("reference: max V %.3g m^3 at 1 cm, %.3g m^3 at 5 cm; max |V - V_ref| at 1 cm %.3g m^3%s\n", m1, m5, a1,
@@ -810,8 +809,8 @@ out:
   free(walls);
   free(cpus);
   free(bwalls);
-  if (yr && yr != y) free(yr);
-  if (phr && phr != ph) free(phr);
+  if (ys != y) free(ys);
+  if (phs != ph) free(phs);
   free(y);
   free(ph);
   saren_site_free(&o.site);

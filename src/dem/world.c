@@ -115,6 +115,7 @@ int saren_world_add_grain(saren_world *w, double x, double y, double r, int fixe
     w->walls[k].bridge[i] = 0;
   }
   w->need_rebuild = 1;
+  w->domain_dirty = 1;
   w->prepared = 0;
   return i;
 }
@@ -186,6 +187,7 @@ void saren_world_remove_wall(saren_world *w, int id) {
 void saren_world_set_domain(saren_world *w, double xmin, double xmax, double ymin, double ymax, double x_edge,
                             double y_edge) {
   w->has_domain = 1;
+  w->domain_dirty = 1;
   w->dxmin = xmin; w->dxmax = xmax; w->dymin = ymin; w->dymax = ymax;
   w->x_edge = x_edge; w->y_edge = y_edge;
 }
@@ -600,14 +602,15 @@ saren_status saren_world_step(saren_world *w, long nsteps, saren_error *err) {
       fast_forward(w, nsteps - s);
       break;
     }
-    /* a grain that left the domain goes at once, not at the next list rebuild: what the
-     * strip does must not depend on the neighbour skin (the pair list is renumbered) */
-    if (kick_drift(w, hdt, dt)) {
+    /* a grain that left the domain (or was added, or sat, outside it) goes at once, not at the
+     * next list rebuild: what the strip does must not depend on the neighbour skin (the pair
+     * list is renumbered) */
+    if (kick_drift(w, hdt, dt) || w->domain_dirty) {
       apply_domain(w);
+      w->domain_dirty = 0;
       saren_dem_refresh_awake(w);
     }
     if (w->need_rebuild || saren_dem_needs_rebuild(w)) {
-      apply_domain(w);
       saren_status st = saren_dem_build_pairs(w, err);
       if (st) return st;
     }
@@ -797,6 +800,7 @@ static saren_status state_scalars(saren_world *w, const saren_state_io *io, sare
   t->dt = w->dt;
   t->t_c = w->t_c;
   w->awake_dirty = w->active_dirty = 1; /* awake[] and active[] follow from asleep[] */
+  w->domain_dirty = 1; /* checked at the next step, as a grain added before the save would be */
   w->nwoken = 0;
   return SAREN_OK;
 }

@@ -66,6 +66,7 @@ struct saren_world {
   double rupture_max;            /* largest rupture separation of any contact [m] (uniform: bridge.rupture) */
   /* domain */
   int has_domain;
+  int domain_dirty;              /* a grain may sit outside the domain without having moved (added, domain set) */
   double dxmin, dxmax, dymin, dymax, x_edge, y_edge;
   /* bookkeeping */
   double time;
